@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(saa_testbed LANGUAGES C CXX)
+
+# Fixed layout (DESIGN section 2): core/ is the simulator-free library, sim/ the
+# MuJoCo/OSMesa adapters and the saa_sim program, tests/ everything that checks them.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+option(SAA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(SAA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(mujoco REQUIRED)                 # Debian libmujoco-dev ships this config
+find_package(Eigen3 REQUIRED NO_MODULE)
+# Debian ships OpenCVConfig.cmake only in the libopencv-dev metapackage, which pulls
+# in VTK and more; cmake/FindOpenCV.cmake finds the individual module packages.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(fcl REQUIRED)
+find_package(octomap REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+add_subdirectory(core)
+add_subdirectory(sim)
+
+enable_testing()
+add_subdirectory(tests)

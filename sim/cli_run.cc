@@ -1,0 +1,38 @@
+#include "sim/cli_run.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "sim/errors.h"
+#include "sim/runner.h"
+#include "sim/scenario.h"
+
+namespace saa::sim {
+
+int RunScenarioCommand(const RunCommand& cmd) {
+  if (cmd.out_dir.empty()) throw InputError("run: --out DIR is required");
+  if (std::filesystem::exists(cmd.out_dir) && !std::filesystem::is_directory(cmd.out_dir)) {
+    throw InputError("run: --out " + cmd.out_dir + " exists and is not a directory");
+  }
+  const Scenario scenario = LoadScenario(cmd.scenario, cmd.sets);
+  Simulation sim(scenario);  // compiles and binds: model errors surface here
+  RunResult result;
+  try {
+    result = sim.Run();
+  } catch (const std::exception& e) {
+    // A run that throws is a crash, recorded like any other result.
+    result.outcome = Outcome::kCrash;
+    result.reason = std::string("exception: ") + e.what();
+    result.metrics = {{"scenario", scenario.name}, {"seed", scenario.seed},
+                      {"result", "crash"}, {"reason", result.reason}};
+  }
+  WriteRunOutputs(result, cmd.out_dir);
+  if (!cmd.quiet) {
+    std::printf("%s: %s%s%s (%s)\n", scenario.name.c_str(), OutcomeName(result.outcome),
+                result.reason.empty() ? "" : ": ", result.reason.c_str(),
+                (cmd.out_dir + "/metrics.json").c_str());
+  }
+  return ExitCode(result.outcome);
+}
+
+}  // namespace saa::sim

@@ -1,0 +1,21 @@
+// `saa_sim run`: one scenario in closed loop, results into a folder.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace saa::sim {
+
+struct RunCommand {
+  std::string scenario;             // SCENARIO.yaml
+  std::string out_dir;              // --out
+  std::vector<std::string> sets;    // --set key.path=value
+  bool quiet = false;               // --quiet: no summary line
+};
+
+// Validates everything first (bad input throws InputError, before any output is
+// written), then runs and writes DIR/metrics.json and DIR/trajectory.csv.
+// Returns the exit code: 0 pass, 1 fail, 3 crash.
+int RunScenarioCommand(const RunCommand& cmd);
+
+}  // namespace saa::sim

@@ -1,0 +1,262 @@
+#include "sim/runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <set>
+#include <sstream>
+
+#include "core/control/lee_controller.h"
+#include "core/control/mixer.h"
+#include "sim/io.h"
+#include "sim/provenance.h"
+
+namespace saa::sim {
+namespace {
+
+constexpr double kRad2Deg = 180.0 / M_PI;
+
+using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
+// The vehicle's CoM state from MuJoCo. Free-joint qvel is the origin's linear
+// velocity in W and the angular velocity in B.
+control::BodyState ReadState(const mjModel* m, const mjData* d, const Vehicle& v) {
+  control::BodyState s;
+  s.R_WB = Eigen::Map<const RowMat3>(d->xmat + 9 * v.body_id);
+  s.p_WB = Eigen::Vector3d(d->subtree_com + 3 * v.body_id);
+  s.w_WB_B = Eigen::Vector3d(d->qvel + v.qvel_adr + 3);
+  const Eigen::Vector3d p_BoCom_W = s.p_WB - Eigen::Vector3d(d->xpos + 3 * v.body_id);
+  s.v_WB_W = Eigen::Vector3d(d->qvel + v.qvel_adr) + (s.R_WB * s.w_WB_B).cross(p_BoCom_W);
+  (void)m;
+  return s;
+}
+
+std::string GeomName(const mjModel* m, int g) {
+  const char* n = mj_id2name(m, mjOBJ_GEOM, g);
+  return n ? n : "geom" + std::to_string(g);
+}
+
+// Why the physics can no longer be trusted, or "" if it can.
+std::string Divergence(const mjModel* m, const mjData* d, const Vehicle& v, double radius) {
+  for (int i = 0; i < m->nq; ++i) {
+    if (!std::isfinite(d->qpos[i])) return "non-finite state (qpos)";
+  }
+  for (int i = 0; i < m->nv; ++i) {
+    if (!std::isfinite(d->qvel[i])) return "non-finite state (qvel)";
+  }
+  static const std::pair<int, const char*> kWarnings[] = {
+      {mjWARN_INERTIA, "bad inertia"},          {mjWARN_CONTACTFULL, "contact buffer full"},
+      {mjWARN_CNSTRFULL, "constraint buffer full"}, {mjWARN_BADQPOS, "bad qpos"},
+      {mjWARN_BADQVEL, "bad qvel"},             {mjWARN_BADQACC, "bad qacc (unstable)"},
+      {mjWARN_BADCTRL, "bad ctrl"}};
+  for (const auto& [w, what] : kWarnings) {
+    if (d->warning[w].number > 0) return std::string("MuJoCo instability warning: ") + what;
+  }
+  const Eigen::Vector3d p(d->xpos + 3 * v.body_id);
+  if (p.norm() > radius) {
+    std::ostringstream os;
+    os << "vehicle left the world (" << std::fixed << std::setprecision(1) << p.norm()
+       << " m from the origin, world_radius_m " << radius << ")";
+    return os.str();
+  }
+  return "";
+}
+
+}  // namespace
+
+int ExitCode(Outcome o) { return o == Outcome::kPass ? 0 : o == Outcome::kFail ? 1 : 3; }
+const char* OutcomeName(Outcome o) {
+  return o == Outcome::kPass ? "pass" : o == Outcome::kFail ? "fail" : "crash";
+}
+
+Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
+  model_ = LoadComposedModel(scenario_.world_path, scenario_.vehicle.model_path);
+  model_->opt.timestep = 1.0 / scenario_.rates.physics_hz;
+  vehicle_ = BindVehicle(model_.get(), scenario_.vehicle);
+  data_.reset(mj_makeData(model_.get()));
+}
+
+void Simulation::ResetState() {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  mj_resetData(m, d);
+  const StartState& s = scenario_.start;
+  const Eigen::Quaterniond q = Eigen::AngleAxisd(s.yaw, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(s.pitch, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(s.roll, Eigen::Vector3d::UnitX());
+  double* qpos = d->qpos + vehicle_.qpos_adr;
+  qpos[0] = s.p_W.x();
+  qpos[1] = s.p_W.y();
+  qpos[2] = s.p_W.z();
+  qpos[3] = q.w();
+  qpos[4] = q.x();
+  qpos[5] = q.y();
+  qpos[6] = q.z();
+  for (int i = 0; i < 3; ++i) d->qvel[vehicle_.qvel_adr + i] = s.v_W(i);
+  mj_forward(m, d);
+}
+
+RunResult Simulation::Run() {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  ResetState();
+
+  const Scenario& sc = scenario_;
+  const control::Mixer mixer(vehicle_.rotors);
+  const guidance::WaypointReference reference(sc.start.p_W, sc.start.yaw, sc.mission.waypoints,
+                                              sc.mission.limits);
+  const int steps_per_control = static_cast<int>(std::lround(sc.rates.physics_hz / sc.rates.control_hz));
+  const int steps_per_log = static_cast<int>(std::lround(sc.rates.physics_hz / sc.rates.log_hz));
+  const long n_steps = std::lround(sc.duration_s * sc.rates.physics_hz);
+  const double dt = m->opt.timestep;
+  // Exact discretisation of the first-order rotor lag over one physics step.
+  const double lag_alpha = 1.0 - std::exp(-dt / vehicle_.motor_tau_s);
+
+  // Rotors start trimmed for hover, as if the vehicle had been flying.
+  Eigen::Vector4d thrust = mixer.Mix(vehicle_.body.mass_kg * control::kGravity, Eigen::Vector3d::Zero()).f_N;
+  Eigen::Vector4d thrust_cmd = thrust;
+
+  RunResult res;
+  std::vector<ContactEvent> collisions, ground_contacts;
+  std::set<std::pair<int, int>> touching;  // vehicle/other geom pairs in contact last step
+  double sq_err_sum = 0, max_tilt = 0;
+  long n_err = 0;
+  bool goal_reached = false;
+  double time_to_goal = -1;
+  std::string crash;
+  control::FlatReference ref;
+
+  for (long k = 0; k < n_steps && crash.empty(); ++k) {
+    const double t = d->time;
+    if (k % steps_per_control == 0) {
+      const control::BodyState state = ReadState(m, d, vehicle_);
+      ref = reference.Sample(t);
+      const control::ControlOutput out = control::LeeControl(vehicle_.body, sc.gains, state, ref);
+      thrust_cmd = mixer.Mix(out.f_N, out.M_B).f_N;
+      const double err = (state.p_WB - ref.p_W).squaredNorm();
+      sq_err_sum += err;
+      ++n_err;
+      max_tilt = std::max(max_tilt, std::acos(std::clamp(state.R_WB(2, 2), -1.0, 1.0)));
+      if (!goal_reached && t >= reference.final_leg_start() &&
+          (state.p_WB - reference.goal().p_W).norm() <= sc.mission.goal_tolerance_m) {
+        goal_reached = true;
+        time_to_goal = t;
+      }
+      if (k % steps_per_log == 0) {
+        TrajectorySample row;
+        row.t = t;
+        row.p_W = state.p_WB;
+        row.v_W = state.v_WB_W;
+        row.q_WB = Eigen::Quaterniond(state.R_WB);
+        row.w_B = state.w_WB_B;
+        row.p_ref_W = ref.p_W;
+        row.v_ref_W = ref.v_W;
+        row.yaw_ref = ref.yaw;
+        row.thrust_N = thrust;
+        res.trajectory.push_back(row);
+      }
+    }
+    thrust += lag_alpha * (thrust_cmd - thrust);
+    for (int i = 0; i < 4; ++i) d->ctrl[vehicle_.actuator_ids[i]] = thrust(i) * vehicle_.ctrl_per_n[i];
+    mj_step(m, d);
+
+    // Contacts between the vehicle and anything else; planes are the ground.
+    std::set<std::pair<int, int>> now;
+    for (int c = 0; c < d->ncon; ++c) {
+      int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
+      const bool v1 = m->body_rootid[m->geom_bodyid[g1]] == vehicle_.body_id;
+      const bool v2 = m->body_rootid[m->geom_bodyid[g2]] == vehicle_.body_id;
+      if (v1 == v2) continue;
+      if (v2) std::swap(g1, g2);
+      now.insert({g1, g2});
+      if (touching.count({g1, g2})) continue;
+      ContactEvent e{d->time, GeomName(m, g1), GeomName(m, g2)};
+      (m->geom_type[g2] == mjGEOM_PLANE ? ground_contacts : collisions).push_back(e);
+    }
+    touching.swap(now);
+    crash = Divergence(m, d, vehicle_, sc.world_radius_m);
+  }
+
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double sim_s = d->time;
+  nlohmann::json& j = res.metrics;
+  j["scenario"] = sc.name;
+  j["scenario_file"] = sc.path;
+  j["overrides"] = sc.overrides;
+  j["seed"] = sc.seed;
+  j["vehicle"] = {{"config", sc.vehicle.config_path},
+                  {"mass_kg", vehicle_.body.mass_kg},
+                  {"inertia_kgm2", {vehicle_.body.J_B(0, 0), vehicle_.body.J_B(1, 1), vehicle_.body.J_B(2, 2)}}};
+  j["sim_time_s"] = sim_s;
+  j["wall_time_s"] = wall_s;
+  j["real_time_factor"] = wall_s > 0 ? sim_s / wall_s : 0.0;
+  auto events = [](const std::vector<ContactEvent>& es) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& e : es) a.push_back({{"time_s", e.t}, {"vehicle_geom", e.vehicle_geom}, {"other_geom", e.other_geom}});
+    return a;
+  };
+  j["collided"] = !collisions.empty();
+  j["collisions"] = events(collisions);
+  j["ground_contact"] = !ground_contacts.empty();
+  j["ground_contacts"] = events(ground_contacts);
+  j["goal_reached"] = goal_reached;
+  j["time_to_goal_s"] = goal_reached ? nlohmann::json(time_to_goal) : nlohmann::json(nullptr);
+  j["pos_rmse_m"] = n_err ? std::sqrt(sq_err_sum / n_err) : 0.0;
+  j["max_tilt_deg"] = max_tilt * kRad2Deg;
+
+  std::vector<std::string> failed;
+  if (!crash.empty()) {
+    res.outcome = Outcome::kCrash;
+    res.reason = crash + " at t=" + std::to_string(sim_s) + " s";
+  } else {
+    if (sc.pass.no_collision && !collisions.empty()) {
+      failed.push_back("collision with " + collisions.front().other_geom + " at t=" + std::to_string(collisions.front().t) + " s");
+    }
+    if (!sc.pass.allow_ground_contact && !ground_contacts.empty()) {
+      failed.push_back("ground contact at t=" + std::to_string(ground_contacts.front().t) + " s");
+    }
+    if (sc.pass.reach_goal && !goal_reached) failed.push_back("goal not reached");
+    const double rmse = j["pos_rmse_m"];
+    if (sc.pass.max_pos_rmse_m && rmse > *sc.pass.max_pos_rmse_m) {
+      failed.push_back("pos_rmse_m " + std::to_string(rmse) + " > " + std::to_string(*sc.pass.max_pos_rmse_m));
+    }
+    if (sc.pass.max_tilt_deg && max_tilt * kRad2Deg > *sc.pass.max_tilt_deg) {
+      failed.push_back("max_tilt_deg " + std::to_string(max_tilt * kRad2Deg) + " > " + std::to_string(*sc.pass.max_tilt_deg));
+    }
+    res.outcome = failed.empty() ? Outcome::kPass : Outcome::kFail;
+    for (size_t i = 0; i < failed.size(); ++i) res.reason += (i ? "; " : "") + failed[i];
+  }
+  j["result"] = OutcomeName(res.outcome);
+  j["reason"] = res.reason;
+  j["provenance"] = Provenance();
+  return res;
+}
+
+void WriteRunOutputs(const RunResult& result, const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  std::ostringstream csv;
+  csv << "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,roll_deg,pitch_deg,yaw_deg,"
+         "ref_px,ref_py,ref_pz,ref_vx,ref_vy,ref_vz,ref_yaw_deg,f1,f2,f3,f4\n";
+  csv << std::setprecision(7);
+  for (const auto& r : result.trajectory) {
+    const Eigen::Matrix3d R = r.q_WB.toRotationMatrix();
+    const double yaw = std::atan2(R(1, 0), R(0, 0));
+    const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+    const double roll = std::atan2(R(2, 1), R(2, 2));
+    csv << r.t;
+    for (const auto* v : {&r.p_W, &r.v_W}) csv << ',' << v->x() << ',' << v->y() << ',' << v->z();
+    csv << ',' << r.q_WB.w() << ',' << r.q_WB.x() << ',' << r.q_WB.y() << ',' << r.q_WB.z();
+    csv << ',' << r.w_B.x() << ',' << r.w_B.y() << ',' << r.w_B.z();
+    csv << ',' << roll * kRad2Deg << ',' << pitch * kRad2Deg << ',' << yaw * kRad2Deg;
+    for (const auto* v : {&r.p_ref_W, &r.v_ref_W}) csv << ',' << v->x() << ',' << v->y() << ',' << v->z();
+    csv << ',' << r.yaw_ref * kRad2Deg;
+    for (int i = 0; i < 4; ++i) csv << ',' << r.thrust_N(i);
+    csv << '\n';
+  }
+  WriteFileAtomic(dir + "/trajectory.csv", csv.str());
+  WriteFileAtomic(dir + "/metrics.json", result.metrics.dump(2) + "\n");
+}
+
+}  // namespace saa::sim

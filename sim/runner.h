@@ -1,0 +1,68 @@
+// The closed loop of one scenario: MuJoCo physics at physics_hz, rotor lag every
+// physics step, guidance + Lee controller + mixer at control_hz, and ground-truth
+// bookkeeping (contacts, tracking error) for the metrics.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "core/guidance/waypoint_reference.h"
+#include "sim/scenario.h"
+#include "sim/world.h"
+
+namespace saa::sim {
+
+// One row of trajectory.csv.
+struct TrajectorySample {
+  double t = 0;                   // sim time [s]
+  Eigen::Vector3d p_W, v_W;       // CoM position [m] and velocity [m/s], world
+  Eigen::Quaterniond q_WB;        // attitude
+  Eigen::Vector3d w_B;            // body rates [rad/s]
+  Eigen::Vector3d p_ref_W, v_ref_W;  // reference [m], [m/s]
+  double yaw_ref = 0;             // [rad]
+  Eigen::Vector4d thrust_N;       // actual rotor thrusts, config order [N]
+};
+
+struct ContactEvent {
+  double t = 0;            // onset time [s]
+  std::string vehicle_geom, other_geom;
+};
+
+enum class Outcome { kPass, kFail, kCrash };
+
+struct RunResult {
+  Outcome outcome = Outcome::kPass;
+  std::string reason;                       // why it failed or crashed ("" on pass)
+  nlohmann::json metrics;                   // metrics.json
+  std::vector<TrajectorySample> trajectory; // at log_hz
+};
+
+// 0 pass, 1 fail, 3 crash (2 is bad input, raised before a run starts).
+int ExitCode(Outcome o);
+const char* OutcomeName(Outcome o);
+
+class Simulation {
+ public:
+  // Compiles the model and binds the vehicle; throws InputError on bad input.
+  explicit Simulation(const Scenario& scenario);
+  RunResult Run();
+
+  const mjModel* model() const { return model_.get(); }
+  const Vehicle& vehicle() const { return vehicle_; }
+
+ private:
+  void ResetState();
+
+  Scenario scenario_;
+  ModelPtr model_;
+  DataPtr data_;
+  Vehicle vehicle_;
+};
+
+// Writes DIR/trajectory.csv and DIR/metrics.json (each atomically; metrics last).
+void WriteRunOutputs(const RunResult& result, const std::string& dir);
+
+}  // namespace saa::sim

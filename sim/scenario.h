@@ -1,0 +1,76 @@
+// A scenario: the world, the vehicle, the mission and what counts as a pass.
+// Loaded from YAML (see README "Scenario files"); unknown keys are errors.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/control/lee_controller.h"
+#include "core/guidance/waypoint_reference.h"
+
+namespace saa::sim {
+
+// What the MJCF does not say about a quadrotor (a small file beside the model).
+struct VehicleConfig {
+  std::string config_path;             // the vehicle YAML itself
+  std::string model_path;              // its MJCF, absolute
+  std::string body;                    // the free body that is the vehicle
+  std::array<std::string, 4> rotors;   // thrust actuators, any order
+  double motor_tau_s = 0.03;           // first-order rotor lag [s]; an ideal motor flatters results
+  std::optional<double> thrust_max_n;  // per rotor [N]; else from the actuator ctrlrange
+  std::optional<double> yaw_coeff_m;   // reaction torque per N [N m/N]; else from the gear
+};
+
+struct StartState {
+  Eigen::Vector3d p_W{0, 0, 1};                 // body origin, world [m]
+  double yaw = 0, roll = 0, pitch = 0;          // Z-Y-X Euler angles [rad]
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // [m/s]
+};
+
+struct Mission {
+  std::vector<guidance::Waypoint> waypoints;  // flown in order; yaw optional per waypoint
+  guidance::ReferenceLimits limits;
+  double goal_tolerance_m = 0.3;  // [m] reached when this close to the last waypoint
+};
+
+struct Rates {
+  double physics_hz = 1000;  // MuJoCo step rate; 1 kHz resolves the 30 ms rotor lag
+  double control_hz = 500;   // controller rate; must divide physics_hz
+  double log_hz = 100;       // trajectory.csv rows per second; must divide physics_hz
+};
+
+struct PassCriteria {
+  bool no_collision = true;        // no contact between the vehicle and any obstacle
+  bool reach_goal = true;          // the last waypoint is reached within tolerance
+  bool allow_ground_contact = false;  // touching the ground fails the run unless allowed
+  std::optional<double> max_pos_rmse_m;  // tracking error bound [m]
+  std::optional<double> max_tilt_deg;    // attitude bound [deg]
+};
+
+struct Scenario {
+  std::string path;        // the scenario file
+  std::string name;
+  std::string world_path;  // MJCF, absolute
+  VehicleConfig vehicle;
+  StartState start;
+  Mission mission;
+  double duration_s = 10;
+  uint64_t seed = 0;
+  Rates rates;
+  control::LeeGains gains;
+  PassCriteria pass;
+  double world_radius_m = 200;  // leaving this sphere around the origin is a divergence [m]
+  std::vector<std::string> overrides;  // the --set assignments applied
+};
+
+// Loads and validates a scenario; overrides are "key.path=value" (--set).
+// Throws InputError naming the file, line and key on any problem.
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+VehicleConfig LoadVehicleConfig(const std::string& path);
+
+}  // namespace saa::sim

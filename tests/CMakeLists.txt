@@ -1,0 +1,34 @@
+# Every tests/**/X_test.cc is one GoogleTest program. Tests under tests/core/<sub>/
+# link only saa_core_<sub>, tests under tests/sim/render/ only the renderer, so each
+# part is tested on its own; the rest link the whole simulator library.
+# Benchmarks are tests/bench/X_bench.cc, built to build/bench/.
+include(GoogleTest)
+file(GLOB_RECURSE SAA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(src IN LISTS SAA_TESTS)
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
+  string(REGEX REPLACE "\\.cc$" "" name ${rel})
+  string(REPLACE "/" "_" name ${name})
+  add_executable(${name} ${src})
+  if(rel MATCHES "^core/([a-z_]+)/")
+    set(lib saa_core_${CMAKE_MATCH_1})
+  elseif(rel MATCHES "^sim/render/")
+    set(lib saa_sim_render)
+  else()
+    set(lib saa_simlib)
+  endif()
+  target_link_libraries(${name} PRIVATE ${lib} opencv_calib3d opencv_imgcodecs GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             SAA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "LP_NUM_THREADS=1")
+endforeach()
+
+file(GLOB SAA_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cc)
+foreach(src IN LISTS SAA_BENCHES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE saa_simlib opencv_calib3d benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE SAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endforeach()
