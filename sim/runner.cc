@@ -95,6 +95,9 @@ void Simulation::ResetState() {
   qpos[6] = q.z();
   for (int i = 0; i < 3; ++i) d->qvel[vehicle_.qvel_adr + i] = s.v_W(i);
   mj_forward(m, d);
+  // The start position, like every waypoint, is where the CoM goes.
+  for (int i = 0; i < 3; ++i) qpos[i] += s.p_W(i) - d->subtree_com[3 * vehicle_.body_id + i];
+  mj_forward(m, d);
 }
 
 RunResult Simulation::Run() {

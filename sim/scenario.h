@@ -27,7 +27,7 @@ struct VehicleConfig {
 };
 
 struct StartState {
-  Eigen::Vector3d p_W{0, 0, 1};                 // body origin, world [m]
+  Eigen::Vector3d p_W{0, 0, 1};                 // CoM position, world [m]
   double yaw = 0, roll = 0, pitch = 0;          // Z-Y-X Euler angles [rad]
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // [m/s]
 };

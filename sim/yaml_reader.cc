@@ -88,11 +88,15 @@ void YamlMap::Fail(const std::string& key, const std::string& what) const {
       if (path == o || path.rfind(o + ".", 0) == 0) throw InputError("--set " + o + ": " + what);
     }
   }
-  YAML::Node n = (!key.empty() && node_ && node_.IsMap() && node_[key]) ? node_[key] : node_;
-  std::string loc = file_;
-  if (n && !n.Mark().is_null()) {
-    loc += ":" + std::to_string(n.Mark().line + 1) + ":" + std::to_string(n.Mark().column + 1);
+  // Point at the key itself where it exists, else at this mapping.
+  YAML::Mark mark = node_ ? node_.Mark() : YAML::Mark::null_mark();
+  if (!key.empty() && node_ && node_.IsMap()) {
+    for (const auto& kv : node_) {
+      if (kv.first.Scalar() == key) mark = kv.first.Mark();
+    }
   }
+  std::string loc = file_;
+  if (!mark.is_null()) loc += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
   throw InputError(loc + ": key '" + path + "': " + what);
 }
 

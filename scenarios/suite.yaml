@@ -1,0 +1,5 @@
+# The default scenario suite: what scripts/run flies. Paths are relative to this
+# file. Short variants for the tests live under tests/data/, not here.
+scenarios:
+  - hover.yaml
+  - waypoints.yaml

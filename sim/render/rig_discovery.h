@@ -1,0 +1,32 @@
+// Stereo rigs read from a vehicle's MJCF cameras (DESIGN section 4 step 1), so
+// the intrinsics, baseline and mounting pose are typed once, in the model.
+#pragma once
+
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "core/geometry/camera.h"
+
+namespace saa::sim {
+
+// A stereo rig and the model cameras that render it.
+struct RigBinding {
+  geometry::StereoRig rig;  // name, intrinsics, baseline and X_BL, all from the model
+  int cam_l = -1;           // model camera id of the left (base) camera L
+  int cam_r = -1;           // model camera id of the right camera R
+};
+
+// Finds every camera pair <pair>_l / <pair>_r attached directly to body body_id
+// (whose frame is taken as B). Other cameras on the body are ignored.
+// - Intrinsics: CameraFromFovy(width, height, fovy) of the pair's common fovy.
+// - X_BL: L's pose relative to the body, with MuJoCo's camera axes (look along
+//   -z, y up) turned to C's (x right, y down, z forward): R_CmujocoC = diag(1, -1, -1).
+// - Baseline: the distance from L to R.
+// Throws InputError naming the camera if a pair is incomplete, a camera is not
+// fixed to the body, the fovys or orientations differ, or R is not displaced
+// along +x_C of L. Rigs come in the order front, left, right, then others by name;
+// the list is empty if the body has no pairs.
+std::vector<RigBinding> DiscoverRigs(const mjModel* m, int body_id, int width, int height);
+
+}  // namespace saa::sim

@@ -1,0 +1,157 @@
+// Bad input to `saa_sim run`: each case exits 2 with a one-line message that
+// names the problem, and writes nothing into the output folder.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSrc = SAA_SOURCE_DIR;
+const std::string kSim = std::string(SAA_BINARY_DIR) + "/bin/saa_sim";
+
+struct Outcome {
+  int code;
+  std::string err;  // stderr
+};
+
+Outcome Exec(const std::string& args) {
+  const std::string cmd = kSim + " " + args + " 2>&1 >/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 512> buf;
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class BadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("saa_bad_input_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    out_ = (dir_ / "out").string();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A valid scenario with `extra` appended (later keys of the same name are errors in YAML).
+  std::string Scenario(const std::string& body) {
+    const std::string path = (dir_ / "s.yaml").string();
+    std::ofstream(path) << body;
+    return path;
+  }
+  std::string Valid() {
+    return "name: t\nworld: " + kSrc + "/models/worlds/empty.xml\nvehicle: " + kSrc +
+           "/models/m100.yaml\nstart: {position: [0, 0, 2]}\nduration_s: 0.1\n";
+  }
+  // Runs and checks: exit 2, one line, mentions every needle, no output written.
+  void ExpectRejected(const std::string& args, std::initializer_list<std::string> needles) {
+    const Outcome o = Exec(args + " --out " + out_);
+    EXPECT_EQ(o.code, 2) << o.err;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << "expected one line: " << o.err;
+    for (const auto& n : needles) EXPECT_NE(o.err.find(n), std::string::npos) << "'" << n << "' not in: " << o.err;
+    EXPECT_FALSE(fs::exists(out_)) << "partial output left behind";
+  }
+
+  fs::path dir_;
+  std::string out_;
+};
+
+TEST_F(BadInput, ValidScenarioRuns) {
+  // The baseline all other cases differ from by one thing.
+  const Outcome o = Exec("run " + Scenario(Valid()) + " --out " + out_);
+  EXPECT_NE(o.code, 2) << o.err;
+  EXPECT_TRUE(fs::exists(out_ + "/metrics.json"));
+}
+
+TEST_F(BadInput, MalformedYamlNamesFileAndLine) {
+  const std::string s = Scenario(Valid() + "mission: {waypoints: [[1, 2, 3]\n");
+  ExpectRejected("run " + s, {s + ":", "malformed YAML"});
+}
+
+TEST_F(BadInput, UnknownKeyNamesKeyAndFile) {
+  const std::string s = Scenario(Valid() + "colour: red\n");
+  ExpectRejected("run " + s, {s + ":6:1:", "'colour'", "unknown key"});
+}
+
+TEST_F(BadInput, UnknownNestedKey) {
+  const std::string s = Scenario(Valid() + "mission: {speed: 3}\n");
+  ExpectRejected("run " + s, {"'mission.speed'", "unknown key"});
+}
+
+TEST_F(BadInput, WrongType) {
+  const std::string s = Scenario(Valid() + "seed: many\n");
+  ExpectRejected("run " + s, {"'seed'", "integer"});
+}
+
+TEST_F(BadInput, WrongShape) {
+  const std::string s = Scenario(Valid() + "mission: {waypoints: [[1, 2]]}\n");
+  ExpectRejected("run " + s, {"'mission.waypoints'", "[x, y, z]"});
+}
+
+TEST_F(BadInput, MissingWorldFile) {
+  const std::string s = Scenario("name: t\nworld: nowhere.xml\nvehicle: " + kSrc + "/models/m100.yaml\n");
+  ExpectRejected("run " + s, {"'world'", "file not found", "nowhere.xml"});
+}
+
+TEST_F(BadInput, MissingScenarioFile) {
+  ExpectRejected("run " + (dir_ / "absent.yaml").string(), {"absent.yaml"});
+}
+
+TEST_F(BadInput, NegativeDuration) {
+  std::string v = Valid();
+  v.replace(v.find("duration_s: 0.1"), 15, "duration_s: -1");
+  ExpectRejected("run " + Scenario(v), {"'duration_s'", "positive"});
+}
+
+TEST_F(BadInput, NanValue) {
+  const std::string s = Scenario(Valid() + "mission: {cruise_speed_mps: .nan}\n");
+  ExpectRejected("run " + s, {"'mission.cruise_speed_mps'", "finite"});
+}
+
+TEST_F(BadInput, SetWithBadPath) {
+  ExpectRejected("run " + Scenario(Valid()) + " --set 'mission..speed=3'", {"--set", "bad key path"});
+}
+
+TEST_F(BadInput, SetWithUnknownKey) {
+  ExpectRejected("run " + Scenario(Valid()) + " --set mission.speed=3", {"--set mission.speed", "unknown key"});
+}
+
+TEST_F(BadInput, SetWithBadValue) {
+  ExpectRejected("run " + Scenario(Valid()) + " --set duration_s=abc", {"--set duration_s", "number"});
+}
+
+TEST_F(BadInput, SetWithoutValue) {
+  ExpectRejected("run " + Scenario(Valid()) + " --set duration_s", {"--set duration_s", "key.path=value"});
+}
+
+TEST_F(BadInput, BrokenModel) {
+  const std::string world = (dir_ / "w.xml").string();
+  std::ofstream(world) << "<mujoco><worldbody><geom type=\"box\"/></worldbody>\n";
+  std::string v = Valid();
+  v.replace(v.find(kSrc + "/models/worlds/empty.xml"), (kSrc + "/models/worlds/empty.xml").size(), world);
+  ExpectRejected("run " + Scenario(v), {"w.xml", "MuJoCo"});
+}
+
+TEST_F(BadInput, VehicleWithUnknownActuator) {
+  const std::string veh = (dir_ / "v.yaml").string();
+  std::ofstream(veh) << "model: " << kSrc << "/models/m100.xml\nbody: m100\nrotors: [a, b, c, d]\n";
+  std::string v = Valid();
+  v.replace(v.find(kSrc + "/models/m100.yaml"), (kSrc + "/models/m100.yaml").size(), veh);
+  ExpectRejected("run " + Scenario(v), {"v.yaml", "'rotors'", "'a'"});
+}
+
+TEST_F(BadInput, UnknownOption) {
+  ExpectRejected("run " + Scenario(Valid()) + " --frobnicate", {"frobnicate"});
+}
+
+}  // namespace
