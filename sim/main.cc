@@ -5,7 +5,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "sim/cli_render.h"
 #include "sim/cli_run.h"
+#include "sim/cli_stereo.h"
 #include "sim/errors.h"
 
 int main(int argc, char** argv) {
@@ -19,6 +21,26 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", run.sets, "Override a scenario key: key.path=value (repeatable)");
   run_cmd->add_flag("--quiet", run.quiet, "Print nothing on success");
 
+  saa::sim::StereoCommand st;
+  CLI::App* stereo_cmd = app.add_subcommand("stereo", "Census stereo on any rectified pair of images");
+  stereo_cmd->add_option("--left", st.left, "Left (base) image")->required();
+  stereo_cmd->add_option("--right", st.right, "Right image")->required();
+  stereo_cmd->add_option("--out", st.out, "Disparity PNG, 16-bit, value = disparity x 256, 0 = invalid")->required();
+  stereo_cmd->add_option("--max-disp", st.max_disp, "Disparities searched, D (64, 128, 192 or 256)");
+  stereo_cmd->add_option("--focal-px", st.focal_px, "Focal length [px], for --points");
+  stereo_cmd->add_option("--baseline-m", st.baseline_m, "Baseline [m], for --points");
+  stereo_cmd->add_option("--cx", st.cx, "Principal point x [px] (default (W-1)/2)");
+  stereo_cmd->add_option("--cy", st.cy, "Principal point y [px] (default (H-1)/2)");
+  stereo_cmd->add_option("--points", st.points, "PLY point cloud in the left camera frame [m]");
+  stereo_cmd->add_option("--color", st.color, "Colourised disparity PNG");
+
+  saa::sim::RenderCommand rc;
+  CLI::App* render_cmd = app.add_subcommand("render", "Camera images, depth and stereo panels at one moment");
+  render_cmd->add_option("scenario", rc.scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
+  render_cmd->add_option("--time", rc.time_s, "Sim time [s]")->required();
+  render_cmd->add_option("--out", rc.out_dir, "Output folder")->required();
+  render_cmd->add_option("--set", rc.sets, "Override a scenario key: key.path=value (repeatable)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -31,6 +53,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run_cmd) return saa::sim::RunScenarioCommand(run);
+    if (*stereo_cmd) return saa::sim::RunStereoCommand(st);
+    if (*render_cmd) return saa::sim::RunRenderCommand(rc);
   } catch (const saa::sim::InputError& e) {
     std::fprintf(stderr, "saa_sim: error: %s\n", e.what());
     return 2;

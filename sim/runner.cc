@@ -100,7 +100,7 @@ void Simulation::ResetState() {
   mj_forward(m, d);
 }
 
-RunResult Simulation::Run() {
+RunResult Simulation::Run(double stop_time_s) {
   const auto wall_start = std::chrono::steady_clock::now();
   const mjModel* m = model_.get();
   mjData* d = data_.get();
@@ -112,7 +112,8 @@ RunResult Simulation::Run() {
                                               sc.mission.limits);
   const int steps_per_control = static_cast<int>(std::lround(sc.rates.physics_hz / sc.rates.control_hz));
   const int steps_per_log = static_cast<int>(std::lround(sc.rates.physics_hz / sc.rates.log_hz));
-  const long n_steps = std::lround(sc.duration_s * sc.rates.physics_hz);
+  const double t_stop = stop_time_s >= 0 ? std::min(stop_time_s, sc.duration_s) : sc.duration_s;
+  const long n_steps = std::lround(t_stop * sc.rates.physics_hz);
   const double dt = m->opt.timestep;
   // Exact discretisation of the first-order rotor lag over one physics step.
   const double lag_alpha = 1.0 - std::exp(-dt / vehicle_.motor_tau_s);

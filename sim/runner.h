@@ -48,9 +48,12 @@ class Simulation {
  public:
   // Compiles the model and binds the vehicle; throws InputError on bad input.
   explicit Simulation(const Scenario& scenario);
-  RunResult Run();
+  // Flies from the start to duration_s, or stops early at stop_time_s (< 0: never),
+  // leaving the state at that time in data() (for `saa_sim render`).
+  RunResult Run(double stop_time_s = -1);
 
   const mjModel* model() const { return model_.get(); }
+  mjData* data() { return data_.get(); }
   const Vehicle& vehicle() const { return vehicle_; }
 
  private:

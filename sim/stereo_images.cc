@@ -1,0 +1,134 @@
+#include "sim/stereo_images.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/stereo/disparity.h"
+#include "sim/errors.h"
+#include "sim/io.h"
+
+namespace saa::sim {
+
+cv::Mat1b ReadGray(const std::string& path, const std::string& what) {
+  cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (img.empty()) throw InputError(what + " " + path + ": cannot read an image from this file");
+  if (img.depth() != CV_8U) throw InputError(what + " " + path + ": expected an 8-bit image");
+  if (img.channels() == 3) cv::cvtColor(img, img, cv::COLOR_BGR2GRAY);
+  if (img.channels() == 4) cv::cvtColor(img, img, cv::COLOR_BGRA2GRAY);
+  if (img.channels() != 1) throw InputError(what + " " + path + ": expected a gray or colour image");
+  return img;
+}
+
+void WriteImage(const std::string& path, const cv::Mat& image) {
+  std::vector<uchar> buf;
+  const auto dot = path.rfind('.');
+  if (dot == std::string::npos || !cv::imencode(path.substr(dot), image, buf)) {
+    throw std::runtime_error("cannot encode image " + path);
+  }
+  WriteFileAtomic(path, std::string(buf.begin(), buf.end()));
+}
+
+void WriteKittiDisparity(const std::string& path, const cv::Mat1f& disparity) {
+  cv::Mat1w out(disparity.size(), 0);
+  for (int y = 0; y < disparity.rows; ++y) {
+    for (int x = 0; x < disparity.cols; ++x) {
+      const float d = disparity(y, x);
+      // 0 means invalid, so a valid d = 0 (infinitely far) is stored as the smallest step.
+      if (stereo::IsValidDisparity(d)) out(y, x) = static_cast<uint16_t>(std::clamp(std::lround(d * 256.0), 1L, 65535L));
+    }
+  }
+  WriteImage(path, out);
+}
+
+cv::Mat1f ReadKittiDisparity(const std::string& path) {
+  const cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (img.empty() || img.type() != CV_16UC1) throw InputError(path + ": expected a 16-bit gray PNG (KITTI disparity)");
+  cv::Mat1f d(img.size(), stereo::kInvalidDisparity);
+  for (int y = 0; y < img.rows; ++y) {
+    for (int x = 0; x < img.cols; ++x) {
+      const uint16_t v = img.at<uint16_t>(y, x);
+      if (v) d(y, x) = v / 256.0f;
+    }
+  }
+  return d;
+}
+
+cv::Mat3b ColorizeDisparity(const cv::Mat1f& disparity, double max_disp) {
+  cv::Mat1b scaled(disparity.size(), 0);
+  cv::Mat1b valid(disparity.size(), 0);
+  for (int y = 0; y < disparity.rows; ++y) {
+    for (int x = 0; x < disparity.cols; ++x) {
+      const float d = disparity(y, x);
+      if (!stereo::IsValidDisparity(d)) continue;
+      scaled(y, x) = static_cast<uchar>(std::clamp(255.0 * d / max_disp, 0.0, 255.0));
+      valid(y, x) = 255;
+    }
+  }
+  cv::Mat3b color;
+  cv::applyColorMap(scaled, color, cv::COLORMAP_JET);
+  color.setTo(cv::Scalar::all(0), ~valid);
+  return color;
+}
+
+cv::Mat3b ErrorMap(const cv::Mat1f& estimate, const cv::Mat1f& gt) {
+  cv::Mat1b scaled(estimate.size(), 0);
+  cv::Mat3b out(estimate.size(), cv::Vec3b(0, 0, 0));
+  cv::Mat1b has(estimate.size(), 0);
+  for (int y = 0; y < estimate.rows; ++y) {
+    for (int x = 0; x < estimate.cols; ++x) {
+      const float d = estimate(y, x), g = gt(y, x);
+      if (!stereo::IsValidDisparity(d)) continue;
+      if (!stereo::IsValidDisparity(g)) {
+        out(y, x) = cv::Vec3b(128, 128, 128);
+        continue;
+      }
+      scaled(y, x) = static_cast<uchar>(std::clamp(255.0 * std::abs(d - g) / 3.0, 0.0, 255.0));
+      has(y, x) = 255;
+    }
+  }
+  cv::Mat3b ramp;
+  cv::applyColorMap(scaled, ramp, cv::COLORMAP_HOT);
+  ramp.copyTo(out, has);
+  return out;
+}
+
+cv::Mat3b StereoPanel(const cv::Mat1b& left, const cv::Mat1f& ours, const cv::Mat1f& gt, double max_disp) {
+  // One colour scale for ours and the ground truth: the nearest 1 % of the truth
+  // sets it, so far scenes do not all come out one colour.
+  double scale = max_disp;
+  if (!gt.empty()) {
+    std::vector<float> v;
+    for (const float d : gt) {
+      if (stereo::IsValidDisparity(d)) v.push_back(d);
+    }
+    if (!v.empty()) {
+      std::nth_element(v.begin(), v.begin() + v.size() * 99 / 100, v.end());
+      scale = std::clamp<double>(v[v.size() * 99 / 100], 4.0, max_disp);
+    }
+  }
+  std::vector<cv::Mat> tiles;
+  cv::Mat3b l;
+  cv::cvtColor(left, l, cv::COLOR_GRAY2BGR);
+  tiles.push_back(l);
+  const cv::Mat3b blank(left.size(), cv::Vec3b(0, 0, 0));
+  tiles.push_back(ours.empty() ? blank : ColorizeDisparity(ours, scale));
+  tiles.push_back(gt.empty() ? blank : ColorizeDisparity(gt, scale));
+  tiles.push_back(ours.empty() || gt.empty() ? blank : ErrorMap(ours, gt));
+  cv::Mat3b panel;
+  cv::hconcat(tiles, panel);
+  return panel;
+}
+
+void WritePly(const std::string& path, const std::vector<Eigen::Vector3d>& points) {
+  std::ostringstream os;
+  os << "ply\nformat ascii 1.0\nelement vertex " << points.size()
+     << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  for (const auto& p : points) os << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  WriteFileAtomic(path, os.str());
+}
+
+}  // namespace saa::sim

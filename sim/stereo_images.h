@@ -1,0 +1,35 @@
+// Image files and pictures for stereo: KITTI disparity PNGs, colourised disparity,
+// error maps and the diagnostic panel (left | ours | ground truth | error).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace saa::sim {
+
+// Reads an 8-bit image as gray (colour images are converted); InputError if it
+// cannot be read.
+cv::Mat1b ReadGray(const std::string& path, const std::string& what);
+
+// KITTI convention: 16-bit PNG, value = disparity x 256, 0 = invalid.
+void WriteKittiDisparity(const std::string& path, const cv::Mat1f& disparity);
+cv::Mat1f ReadKittiDisparity(const std::string& path);
+
+// Disparity in [0, max_disp) as a colour image (near = warm); invalid is black.
+cv::Mat3b ColorizeDisparity(const cv::Mat1f& disparity, double max_disp);
+// |estimate - gt| on a 0..3 px colour ramp; no estimate is black, no ground truth gray.
+cv::Mat3b ErrorMap(const cv::Mat1f& estimate, const cv::Mat1f& gt);
+// left | ours | ground truth | error, side by side (ours or gt may be empty); the
+// disparities share a colour scale set by the ground truth's 99th percentile.
+cv::Mat3b StereoPanel(const cv::Mat1b& left, const cv::Mat1f& ours, const cv::Mat1f& gt, double max_disp);
+
+// ASCII PLY of points [m].
+void WritePly(const std::string& path, const std::vector<Eigen::Vector3d>& points);
+
+// Writes an image atomically (encoded in memory, then WriteFileAtomic).
+void WriteImage(const std::string& path, const cv::Mat& image);
+
+}  // namespace saa::sim
