@@ -11,9 +11,10 @@
     <headlight ambient="0.4 0.4 0.4" diffuse="0.5 0.5 0.5"/>
   </visual>
   <asset>
-    <texture name="ground" type="2d" builtin="checker" rgb1="0.35 0.3 0.25" rgb2="0.45 0.42 0.35"
-             mark="random" random="0.3" markrgb="0.1 0.1 0.1" width="512" height="512"/>
-    <material name="ground" texture="ground" texrepeat="40 40"/>
+    <!-- random marks of about 6 cm: large enough to match out to ~10 m -->
+    <texture name="ground" type="2d" builtin="flat" rgb1="0.42 0.38 0.3" mark="random" random="0.45"
+             markrgb="0.12 0.1 0.08" width="1024" height="1024"/>
+    <material name="ground" texture="ground" texrepeat="1.5 1.5" specular="0"/>
   </asset>
   <worldbody>
     <light pos="0 0 30" dir="0 0 -1" directional="true"/>

@@ -15,7 +15,7 @@
   <asset>
     <texture name="ground" type="2d" builtin="flat" rgb1="0.42 0.38 0.3" mark="random" random="0.45"
              markrgb="0.12 0.1 0.08" width="1024" height="1024"/>
-    <material name="ground" texture="ground" texrepeat="12 12" specular="0"/>
+    <material name="ground" texture="ground" texrepeat="1.5 1.5" specular="0"/>
     <texture name="bark" type="cube" builtin="flat" rgb1="0.45 0.32 0.2" mark="random" random="0.5"
              markrgb="0.12 0.08 0.05" width="256" height="256"/>
     <material name="bark" texture="bark" texuniform="true" texrepeat="3 3" specular="0"/>
