@@ -1,0 +1,41 @@
+// Scripted events: at time t, launch a free body with a velocity and spin, or
+// teleport a body (free or mocap) to a pose. Declared in a scenario's `events:`.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <mujoco/mujoco.h>
+
+namespace saa::sim {
+
+struct Event {
+  enum class Kind { kLaunch, kTeleport };
+  Kind kind = Kind::kLaunch;
+  double t = 0;                              // when [s]
+  std::string body;                          // the body acted on
+  std::optional<Eigen::Vector3d> p_W;        // new position [m] (teleport; optional for launch)
+  std::optional<double> yaw;                 // new heading [rad]
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // launch velocity, world [m/s]
+  Eigen::Vector3d w_W = Eigen::Vector3d::Zero();  // launch spin, world [rad/s]
+};
+
+// An event bound to a compiled model.
+struct BoundEvent {
+  Event event;
+  int body_id = -1;
+  int qpos_adr = -1, qvel_adr = -1;  // free joint slots, or -1
+  int mocap_id = -1;                 // mocap index, or -1
+};
+
+// Checks that each event's body exists and can be moved (a free joint for launch;
+// a free joint or mocap for teleport). Throws InputError naming the scenario key.
+std::vector<BoundEvent> BindEvents(const mjModel* m, const std::vector<Event>& events,
+                                   const std::string& where);
+
+// Applies e to d (positions and velocities; call mj_forward after if needed).
+void ApplyEvent(const mjModel* m, mjData* d, const BoundEvent& e);
+
+}  // namespace saa::sim

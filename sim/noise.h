@@ -1,0 +1,37 @@
+// Perception noise, the paper's error sources made explicit: sensor noise,
+// stereo desynchronisation, matcher outliers, dropped frames and attitude error.
+// Every draw comes from the run's seeded generator.
+#pragma once
+
+#include <random>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace saa::sim {
+
+struct NoiseParams {
+  double image_sigma = 0;         // Gaussian pixel noise, std dev [gray levels]; 0 = off
+  int right_offset_steps = 0;     // right cameras render this many physics steps late (desync)
+  double blobs_per_frame = 0;     // mean number of spurious disparity blobs per pair (Poisson)
+  int blob_radius_px = 6;         // blob radius [px]: about a grid cell at a few metres
+  double blob_min_disp_px = 8;    // blob disparity range [px]: 8..40 puts them 1-4.5 m away
+  double blob_max_disp_px = 40;
+  double drop_prob = 0;           // probability a perception frame is lost
+  double attitude_sigma_deg = 0;  // roll/pitch error of the attitude the SAA is given [deg]
+  bool any() const {
+    return image_sigma > 0 || right_offset_steps > 0 || blobs_per_frame > 0 || drop_prob > 0 ||
+           attitude_sigma_deg > 0;
+  }
+};
+
+// Adds zero-mean Gaussian noise to an 8-bit image, saturating.
+void AddImageNoise(cv::Mat1b& img, double sigma, std::mt19937_64& rng);
+
+// Paints spurious constant-disparity disks into a disparity image; returns how many.
+int AddDisparityBlobs(cv::Mat1f& disparity, const NoiseParams& p, std::mt19937_64& rng);
+
+// R_WB perturbed by a random roll/pitch rotation of std dev sigma_deg.
+Eigen::Matrix3d PerturbAttitude(const Eigen::Matrix3d& R_WB, double sigma_deg, std::mt19937_64& rng);
+
+}  // namespace saa::sim
