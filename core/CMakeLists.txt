@@ -22,7 +22,8 @@ foreach(dir IN LISTS SAA_CORE_DIRS)
   target_link_libraries(saa_core INTERFACE saa_core_${sub})
 endforeach()
 # Dependencies between core folders: "user:used ...".
-foreach(dep IN ITEMS "stereo:geometry" "guidance:control")
+foreach(dep IN ITEMS "stereo:geometry" "guidance:control" "saa:stereo" "saa:grid" "saa:tracking"
+                    "saa:avoid" "saa:geometry")
   string(REPLACE ":" ";" pair ${dep})
   list(GET pair 0 user)
   list(GET pair 1 used)

@@ -1,6 +1,8 @@
 #include "sim/runner.h"
 
+#include <algorithm>
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -9,6 +11,10 @@
 
 #include "core/control/lee_controller.h"
 #include "core/control/mixer.h"
+#include "core/guidance/mission.h"
+#include "sim/diagnostics.h"
+#include "sim/perception.h"
+#include "sim/saa_metrics.h"
 #include "sim/io.h"
 #include "sim/provenance.h"
 
@@ -74,6 +80,8 @@ Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
   model_ = LoadComposedModel(scenario_.world_path, scenario_.vehicle.model_path);
   model_->opt.timestep = 1.0 / scenario_.rates.physics_hz;
   vehicle_ = BindVehicle(model_.get(), scenario_.vehicle);
+  events_ = BindEvents(model_.get(), scenario_.events, scenario_.path);
+  ground_truth_ = std::make_unique<GroundTruth>(model_.get(), vehicle_.body_id);
   data_.reset(mj_makeData(model_.get()));
 }
 
@@ -100,7 +108,9 @@ void Simulation::ResetState() {
   mj_forward(m, d);
 }
 
-RunResult Simulation::Run(double stop_time_s) {
+RunResult Simulation::Run(double stop_time_s) { return Run(RunOptions{stop_time_s, "", ImageMode::kNone}); }
+
+RunResult Simulation::Run(const RunOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
   const mjModel* m = model_.get();
   mjData* d = data_.get();
@@ -108,11 +118,14 @@ RunResult Simulation::Run(double stop_time_s) {
 
   const Scenario& sc = scenario_;
   const control::Mixer mixer(vehicle_.rotors);
-  const guidance::WaypointReference reference(sc.start.p_W, sc.start.yaw, sc.mission.waypoints,
-                                              sc.mission.limits);
+  guidance::ReferenceLimits evasive = sc.mission.limits;
+  evasive.cruise_speed_mps = sc.saa.evasive_speed_mps;
+  evasive.max_accel_mps2 = sc.saa.evasive_accel_mps2;
+  guidance::MissionGuidance guide(sc.start.p_W, sc.start.yaw, sc.mission.waypoints, sc.mission.limits, evasive);
   const int steps_per_control = static_cast<int>(std::lround(sc.rates.physics_hz / sc.rates.control_hz));
   const int steps_per_log = static_cast<int>(std::lround(sc.rates.physics_hz / sc.rates.log_hz));
-  const double t_stop = stop_time_s >= 0 ? std::min(stop_time_s, sc.duration_s) : sc.duration_s;
+  const int steps_per_frame = static_cast<int>(std::lround(sc.rates.physics_hz / sc.saa.perception_hz));
+  const double t_stop = opt.stop_time_s >= 0 ? std::min(opt.stop_time_s, sc.duration_s) : sc.duration_s;
   const long n_steps = std::lround(t_stop * sc.rates.physics_hz);
   const double dt = m->opt.timestep;
   // Exact discretisation of the first-order rotor lag over one physics step.
@@ -122,7 +135,28 @@ RunResult Simulation::Run(double stop_time_s) {
   Eigen::Vector4d thrust = mixer.Mix(vehicle_.body.mass_kg * control::kGravity, Eigen::Vector3d::Zero()).f_N;
   Eigen::Vector4d thrust_cmd = thrust;
 
+  std::unique_ptr<Perception> perception;
+  if (sc.saa.enabled) perception = std::make_unique<Perception>(m, vehicle_.body_id, sc);
+  std::unique_ptr<Diagnostics> diagnostics;
+  if (perception && opt.images != ImageMode::kNone && !opt.images_dir.empty()) {
+    diagnostics = std::make_unique<Diagnostics>(m, vehicle_.body_id, opt.images_dir, sc.saa.params.avoid.bubble_radius_m);
+  }
+  SaaMetrics saa_metrics(sc.metrics.near_miss_m, sc.saa.params.avoid.bubble_radius_m);
+  // Decisions wait out the latency before they act: (time they act, decision).
+  std::deque<std::pair<double, PerceptionFrame>> pending;
+  size_t next_event = 0;
+  std::vector<BoundEvent> timeline = events_;
+  std::stable_sort(timeline.begin(), timeline.end(), [](const auto& a, const auto& b) { return a.event.t < b.event.t; });
+
   RunResult res;
+  res.obstacles = nlohmann::json::array();
+  for (const ObstacleInfo& o : ground_truth_->Obstacles(d)) {
+    res.obstacles.push_back({{"geom", o.name}, {"type", o.type}, {"size", {o.size.x(), o.size.y(), o.size.z()}},
+                             {"pos", {o.p_W.x(), o.p_W.y(), o.p_W.z()}},
+                             {"rot", {o.R_W(0, 0), o.R_W(0, 1), o.R_W(0, 2), o.R_W(1, 0), o.R_W(1, 1), o.R_W(1, 2),
+                                      o.R_W(2, 0), o.R_W(2, 1), o.R_W(2, 2)}},
+                             {"plane", o.is_plane}});
+  }
   std::vector<ContactEvent> collisions, ground_contacts;
   std::set<std::pair<int, int>> touching;  // vehicle/other geom pairs in contact last step
   double sq_err_sum = 0, max_tilt = 0;
@@ -134,21 +168,60 @@ RunResult Simulation::Run(double stop_time_s) {
 
   for (long k = 0; k < n_steps && crash.empty(); ++k) {
     const double t = d->time;
+    while (next_event < timeline.size() && timeline[next_event].event.t <= t + 0.5 * dt) {
+      ApplyEvent(m, d, timeline[next_event++]);
+      mj_forward(m, d);
+    }
     if (k % steps_per_control == 0) {
       const control::BodyState state = ReadState(m, d, vehicle_);
-      ref = reference.Sample(t);
+      const double yaw = std::atan2(state.R_WB(1, 0), state.R_WB(0, 0));
+      // Decisions whose latency has passed change the reference.
+      while (!pending.empty() && pending.front().first <= t + 0.5 * dt) {
+        const Decision& dec = pending.front().second.decision;
+        if (dec.avoid.kind == avoid::AvoidKind::kAvoid) {
+          if (guide.Avoid(t, state.p_WB, yaw, dec.setpoint_W, sc.saa.params.avoid.lattice_spacing_m)) {
+            saa_metrics.AddCommand(t, dec.avoid.kind);
+          }
+        } else if (dec.avoid.kind == avoid::AvoidKind::kBrake) {
+          guide.Brake(t, state.p_WB, yaw);
+          saa_metrics.AddCommand(t, dec.avoid.kind);
+        } else {
+          guide.Resume(t, state.p_WB, yaw);
+        }
+        pending.pop_front();
+      }
+      if (perception && k % steps_per_frame == 0) {
+        const bool keep = diagnostics && opt.images == ImageMode::kEvery;
+        PerceptionFrame f = perception->Process(d, state.R_WB, state.p_WB, guide.target(t).p_W, keep || diagnostics);
+        saa_metrics.AddFrame(f);
+        if (diagnostics && !f.dropped &&
+            (opt.images == ImageMode::kEvery || f.decision.avoid.kind != avoid::AvoidKind::kContinue)) {
+          diagnostics->Write(d, perception->renderer(), perception->rigs(), f, guide.target(t).p_W);
+        }
+        if (!f.dropped) {
+          f.lefts.clear();
+          f.disparities.clear();
+          f.truth_disparities.clear();
+          pending.emplace_back(t + sc.saa.latency_s, std::move(f));
+        }
+      }
+      ref = guide.Sample(t);
       const control::ControlOutput out = control::LeeControl(vehicle_.body, sc.gains, state, ref);
       thrust_cmd = mixer.Mix(out.f_N, out.M_B).f_N;
       const double err = (state.p_WB - ref.p_W).squaredNorm();
       sq_err_sum += err;
       ++n_err;
       max_tilt = std::max(max_tilt, std::acos(std::clamp(state.R_WB(2, 2), -1.0, 1.0)));
-      if (!goal_reached && t >= reference.final_leg_start() &&
-          (state.p_WB - reference.goal().p_W).norm() <= sc.mission.goal_tolerance_m) {
+      if (!goal_reached && guide.on_final_leg(t) &&
+          (state.p_WB - guide.goal().p_W).norm() <= sc.mission.goal_tolerance_m) {
         goal_reached = true;
         time_to_goal = t;
       }
-      if (k % steps_per_log == 0) {
+      const Clearance c = ground_truth_->Compute(d);
+      const bool log_row = k % steps_per_log == 0;
+      saa_metrics.AddClearance(t, steps_per_control * dt, c, ground_truth_->PointDistance(d, state.p_WB),
+                               c.nearest_geom >= 0 ? GeomName(m, c.nearest_geom) : "", log_row);
+      if (log_row) {
         TrajectorySample row;
         row.t = t;
         row.p_W = state.p_WB;
@@ -165,6 +238,7 @@ RunResult Simulation::Run(double stop_time_s) {
     thrust += lag_alpha * (thrust_cmd - thrust);
     for (int i = 0; i < 4; ++i) d->ctrl[vehicle_.actuator_ids[i]] = thrust(i) * vehicle_.ctrl_per_n[i];
     mj_step(m, d);
+    if (perception) perception->RecordState(d);
 
     // Contacts between the vehicle and anything else; planes are the ground.
     std::set<std::pair<int, int>> now;
@@ -209,6 +283,10 @@ RunResult Simulation::Run(double stop_time_s) {
   j["time_to_goal_s"] = goal_reached ? nlohmann::json(time_to_goal) : nlohmann::json(nullptr);
   j["pos_rmse_m"] = n_err ? std::sqrt(sq_err_sum / n_err) : 0.0;
   j["max_tilt_deg"] = max_tilt * kRad2Deg;
+  j["saa_enabled"] = sc.saa.enabled;
+  saa_metrics.Write(j, sc.saa.enabled);
+  res.clearance_csv = saa_metrics.ClearanceCsv();
+  res.decisions_csv = saa_metrics.DecisionsCsv();
 
   std::vector<std::string> failed;
   if (!crash.empty()) {
@@ -260,6 +338,9 @@ void WriteRunOutputs(const RunResult& result, const std::string& dir) {
     csv << '\n';
   }
   WriteFileAtomic(dir + "/trajectory.csv", csv.str());
+  WriteFileAtomic(dir + "/clearance.csv", result.clearance_csv);
+  if (!result.decisions_csv.empty()) WriteFileAtomic(dir + "/decisions.csv", result.decisions_csv);
+  WriteFileAtomic(dir + "/obstacles.json", result.obstacles.dump(2) + "\n");
   WriteFileAtomic(dir + "/metrics.json", result.metrics.dump(2) + "\n");
 }
 

@@ -3,6 +3,7 @@
 // bookkeeping (contacts, tracking error) for the metrics.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/guidance/waypoint_reference.h"
+#include "sim/events.h"
+#include "sim/ground_truth.h"
 #include "sim/scenario.h"
 #include "sim/world.h"
 
@@ -38,6 +41,18 @@ struct RunResult {
   std::string reason;                       // why it failed or crashed ("" on pass)
   nlohmann::json metrics;                   // metrics.json
   std::vector<TrajectorySample> trajectory; // at log_hz
+  std::string clearance_csv;                // clearance.csv: ground-truth clearance at log_hz
+  std::string decisions_csv;                // decisions.csv: one row per perception frame
+  nlohmann::json obstacles;                 // obstacles.json: the world's collision geoms
+};
+
+// Diagnostic images: none, at frames whose decision is not "continue", or every frame.
+enum class ImageMode { kNone, kEvents, kEvery };
+
+struct RunOptions {
+  double stop_time_s = -1;       // stop early (< 0: run to duration_s)
+  std::string images_dir;        // where diagnostic images go
+  ImageMode images = ImageMode::kNone;
 };
 
 // 0 pass, 1 fail, 3 crash (2 is bad input, raised before a run starts).
@@ -51,6 +66,7 @@ class Simulation {
   // Flies from the start to duration_s, or stops early at stop_time_s (< 0: never),
   // leaving the state at that time in data() (for `saa_sim render`).
   RunResult Run(double stop_time_s = -1);
+  RunResult Run(const RunOptions& options);
 
   const mjModel* model() const { return model_.get(); }
   mjData* data() { return data_.get(); }
@@ -63,6 +79,8 @@ class Simulation {
   ModelPtr model_;
   DataPtr data_;
   Vehicle vehicle_;
+  std::vector<BoundEvent> events_;
+  std::unique_ptr<GroundTruth> ground_truth_;  // clearance for the metrics
 };
 
 // Writes DIR/trajectory.csv and DIR/metrics.json (each atomically; metrics last).

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <set>
 
 #include "sim/yaml_reader.h"
 
@@ -9,6 +10,115 @@ namespace saa::sim {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+
+void LoadSaa(YamlMap m, SaaConfig* c) {
+  c->enabled = m.GetBool("enabled", c->enabled);
+  c->perception_hz = m.GetPositive("perception_hz", c->perception_hz);
+  c->latency_s = m.GetNonNegative("latency_s", c->latency_s);
+  c->evasive_speed_mps = m.GetPositive("evasive_speed_mps", c->evasive_speed_mps);
+  c->evasive_accel_mps2 = m.GetPositive("evasive_accel_mps2", c->evasive_accel_mps2);
+  SaaParams& p = c->params;
+  auto count = [](YamlMap& s, const char* key, int fallback, int lo, int hi) {
+    const double v = s.GetDouble(key, fallback);
+    if (v != std::floor(v) || v < lo || v > hi) {
+      s.Fail(key, "expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return static_cast<int>(v);
+  };
+  YamlMap st = m.Sub("stereo");
+  p.stereo.num_disparities = count(st, "num_disparities", p.stereo.num_disparities, 64, 256);
+  p.stereo.census_window = count(st, "census_window", p.stereo.census_window, 3, 9);
+  p.stereo.aggregation_window = count(st, "aggregation_window", p.stereo.aggregation_window, 1, 31);
+  p.stereo.lr_check = st.GetBool("lr_check", p.stereo.lr_check);
+  p.stereo.lr_max_diff_px = count(st, "lr_max_diff_px", p.stereo.lr_max_diff_px, 0, 64);
+  p.stereo.texture_check = st.GetBool("texture_check", p.stereo.texture_check);
+  p.stereo.texture_min_grad = st.GetNonNegative("texture_min_grad", p.stereo.texture_min_grad);
+  p.stereo.uniqueness_check = st.GetBool("uniqueness_check", p.stereo.uniqueness_check);
+  p.stereo.uniqueness_ratio = st.GetNonNegative("uniqueness_ratio", p.stereo.uniqueness_ratio);
+  st.Finish();
+  YamlMap g = m.Sub("grid");
+  p.grid.roi_cell_m = g.GetPositive("roi_cell_m", p.grid.roi_cell_m);
+  p.grid.roi_half_extent_m = g.GetVec3("roi_half_extent_m", p.grid.roi_half_extent_m);
+  p.grid.shell_cell_m = g.GetPositive("shell_cell_m", p.grid.shell_cell_m);
+  p.grid.outer_range_m = g.GetPositive("outer_range_m", p.grid.outer_range_m);
+  p.grid.drop_ground = g.GetBool("drop_ground", p.grid.drop_ground);
+  p.grid.ground_margin_m = g.GetNonNegative("ground_margin_m", p.grid.ground_margin_m);
+  p.grid.count_threshold = count(g, "count_threshold", p.grid.count_threshold, 0, 1000000);
+  p.grid.distance_scaled_threshold = g.GetBool("distance_scaled_threshold", p.grid.distance_scaled_threshold);
+  p.grid.threshold_ref_range_m = g.GetPositive("threshold_ref_range_m", p.grid.threshold_ref_range_m);
+  p.grid.threshold_floor = g.GetNonNegative("threshold_floor", p.grid.threshold_floor);
+  try {
+    (void)grid::MakeGridLayout(p.grid);
+  } catch (const std::invalid_argument& e) {
+    g.Fail("", e.what());
+  }
+  g.Finish();
+  YamlMap cc = m.Sub("cc");
+  p.cc.enabled = cc.GetBool("enabled", p.cc.enabled);
+  p.cc.connectivity = count(cc, "connectivity", p.cc.connectivity, 6, 26);
+  if (p.cc.connectivity != 6 && p.cc.connectivity != 18 && p.cc.connectivity != 26) {
+    cc.Fail("connectivity", "expected 6, 18 or 26");
+  }
+  p.cc.min_cells = count(cc, "min_cells", p.cc.min_cells, 1, 100000);
+  cc.Finish();
+  YamlMap t = m.Sub("temporal");
+  p.temporal.grid_cell_m = p.grid.roi_cell_m;  // D_grid is one number
+  p.temporal.probability_threshold = t.GetPositive("probability_threshold", p.temporal.probability_threshold);
+  if (p.temporal.probability_threshold > 1) t.Fail("probability_threshold", "expected T in (0, 1]");
+  p.temporal.history_frames = count(t, "history_frames", p.temporal.history_frames, 1, 1000);
+  p.temporal.use_quantile = t.GetBool("use_quantile", p.temporal.use_quantile);
+  p.temporal.quantile = t.GetPositive("quantile", p.temporal.quantile);
+  if (p.temporal.quantile > 1) t.Fail("quantile", "expected a quantile in (0, 1]");
+  p.temporal.ego_motion_compensation = t.GetBool("ego_motion_compensation", p.temporal.ego_motion_compensation);
+  t.Finish();
+  YamlMap a = m.Sub("avoid");
+  p.avoid.bubble_radius_m = a.GetPositive("bubble_radius_m", p.avoid.bubble_radius_m);
+  p.avoid.lattice_spacing_m = a.GetPositive("lattice_spacing_m", p.grid.roi_cell_m / 2);
+  p.avoid.min_radius_m = a.GetPositive("min_radius_m", p.grid.roi_cell_m / 2);
+  a.Finish();
+  m.Finish();
+}
+
+void LoadNoise(YamlMap m, NoiseParams* n) {
+  n->image_sigma = m.GetNonNegative("image_sigma", n->image_sigma);
+  const double off = m.GetNonNegative("right_offset_steps", n->right_offset_steps);
+  if (off != std::floor(off) || off > 1000) m.Fail("right_offset_steps", "expected a whole number of physics steps <= 1000");
+  n->right_offset_steps = static_cast<int>(off);
+  n->blobs_per_frame = m.GetNonNegative("blobs_per_frame", n->blobs_per_frame);
+  n->blob_radius_px = static_cast<int>(m.GetPositive("blob_radius_px", n->blob_radius_px));
+  n->blob_min_disp_px = m.GetPositive("blob_min_disp_px", n->blob_min_disp_px);
+  n->blob_max_disp_px = m.GetPositive("blob_max_disp_px", n->blob_max_disp_px);
+  if (n->blob_max_disp_px < n->blob_min_disp_px) m.Fail("blob_max_disp_px", "must be >= blob_min_disp_px");
+  n->drop_prob = m.GetNonNegative("drop_prob", n->drop_prob);
+  if (n->drop_prob > 1) m.Fail("drop_prob", "expected a probability in [0, 1]");
+  n->attitude_sigma_deg = m.GetNonNegative("attitude_sigma_deg", n->attitude_sigma_deg);
+  m.Finish();
+}
+
+std::vector<Event> LoadEvents(const YAML::Node& node, const std::string& file,
+                              const std::set<std::string>* overridden) {
+  std::vector<Event> out;
+  if (!node || node.IsNull()) return out;
+  if (!node.IsSequence()) YamlMap(YAML::Node(), file, "events", overridden).Fail("", "expected a list of events");
+  for (size_t i = 0; i < node.size(); ++i) {
+    YamlMap m(node[i], file, "events." + std::to_string(i), overridden);
+    Event e;
+    e.t = m.GetNonNegative("t_s", 0);
+    const bool launch = m.Has("launch"), teleport = m.Has("teleport");
+    if (launch == teleport) m.Fail("", "give exactly one of 'launch: BODY' or 'teleport: BODY'");
+    e.kind = launch ? Event::Kind::kLaunch : Event::Kind::kTeleport;
+    e.body = m.RequireString(launch ? "launch" : "teleport");
+    if (m.Has("position")) e.p_W = m.GetVec3("position", Eigen::Vector3d::Zero());
+    if (m.Has("yaw_deg")) e.yaw = m.GetDouble("yaw_deg", 0) * kDeg;
+    if (!launch && !e.p_W) m.Fail("position", "a teleport needs a position");
+    e.v_W = m.GetVec3("velocity", e.v_W);
+    e.w_W = m.GetVec3("spin_dps", Eigen::Vector3d::Zero()) * kDeg;
+    if (!launch && (m.Has("velocity") || m.Has("spin_dps"))) m.Fail("velocity", "only a launch sets velocity and spin");
+    m.Finish();
+    out.push_back(e);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -117,6 +227,20 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   if (pass.Has("max_pos_rmse_m")) s.pass.max_pos_rmse_m = pass.GetPositive("max_pos_rmse_m", 1);
   if (pass.Has("max_tilt_deg")) s.pass.max_tilt_deg = pass.GetPositive("max_tilt_deg", 1);
   pass.Finish();
+
+  LoadSaa(top.Sub("saa"), &s.saa);
+  {
+    const double ratio = s.rates.physics_hz / s.saa.perception_hz;
+    if (s.saa.enabled && (ratio < 1 || std::abs(ratio - std::round(ratio)) > 1e-9)) {
+      top.Sub("saa").Fail("perception_hz", "must divide rates.physics_hz");
+    }
+  }
+  LoadNoise(top.Sub("noise"), &s.noise);
+  s.events = LoadEvents(top.Raw("events"), path, &overridden);
+  YamlMap metrics = top.Sub("metrics");
+  s.metrics.near_miss_m = metrics.GetPositive("near_miss_m", s.metrics.near_miss_m);
+  s.metrics.score_perception = metrics.GetBool("score_perception", s.metrics.score_perception);
+  metrics.Finish();
 
   top.Finish();
   return s;

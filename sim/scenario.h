@@ -12,6 +12,9 @@
 
 #include "core/control/lee_controller.h"
 #include "core/guidance/waypoint_reference.h"
+#include "core/saa/pipeline.h"
+#include "sim/events.h"
+#include "sim/noise.h"
 
 namespace saa::sim {
 
@@ -52,6 +55,24 @@ struct PassCriteria {
   std::optional<double> max_tilt_deg;    // attitude bound [deg]
 };
 
+// The SAA in closed loop: seed 000's Algorithm 1 at perception_hz on the three pairs.
+struct SaaConfig {
+  bool enabled = false;            // off unless a scenario asks: plain flights need no cameras
+  double perception_hz = 10;       // frame rate of Algorithm 1; must divide physics_hz
+  double latency_s = 0.05;         // a decision acts this long after its images [s]; about
+                                   // the measured compute time of a frame (render + stereo +
+                                   // SAA); fixed, so runs stay deterministic
+  double evasive_speed_mps = 3.0;  // top speed toward an avoid setpoint [m/s]
+  double evasive_accel_mps2 = 8.0; // peak acceleration there [m/s^2]: most of what a
+                                   // thrust/weight of 2 allows, not the cruise limit
+  SaaParams params;                // the stages' parameters (core/saa/pipeline.h)
+};
+
+struct MetricsConfig {
+  double near_miss_m = 0.5;        // clearance below this is a near miss [m]
+  bool score_perception = true;    // ground-truth OG, stereo scores (reads depth each frame)
+};
+
 struct Scenario {
   std::string path;        // the scenario file
   std::string name;
@@ -64,6 +85,10 @@ struct Scenario {
   Rates rates;
   control::LeeGains gains;
   PassCriteria pass;
+  SaaConfig saa;
+  NoiseParams noise;
+  std::vector<Event> events;
+  MetricsConfig metrics;
   double world_radius_m = 200;  // leaving this sphere around the origin is a divergence [m]
   std::vector<std::string> overrides;  // the --set assignments applied
 };

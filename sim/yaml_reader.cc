@@ -210,6 +210,8 @@ std::string YamlMap::GetExistingPath(const std::string& key) {
   return fs::weakly_canonical(p).string();
 }
 
+YAML::Node YamlMap::Raw(const std::string& key) { return Take(key); }
+
 YamlMap YamlMap::Sub(const std::string& key) {
   YAML::Node n = Take(key);
   if (n && !n.IsNull() && !n.IsMap()) Fail(key, "expected a section (a mapping of keys)");

@@ -41,6 +41,7 @@ class YamlMap {
   // A path string resolved against the directory of this file; must exist.
   std::string GetExistingPath(const std::string& key);
   YamlMap Sub(const std::string& key);  // a nested mapping (empty if absent)
+  YAML::Node Raw(const std::string& key);  // any node, marked as read (checked by the caller)
   void Finish() const;
 
   // "FILE:LINE:COL: key 'a.b'" (or "--set a.b" for overridden keys) + ": " + what.

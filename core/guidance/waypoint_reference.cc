@@ -73,9 +73,14 @@ WaypointReference::WaypointReference(const Eigen::Vector3d& p_start_W, double ya
   t_end_ = t;
 }
 
-control::FlatReference WaypointReference::Sample(double t) const {
+size_t WaypointReference::LegIndex(double t) const {
   size_t i = 0;
   while (i + 1 < legs_.size() && t >= t_start_[i + 1]) ++i;
+  return i;
+}
+
+control::FlatReference WaypointReference::Sample(double t) const {
+  const size_t i = LegIndex(t);
   const Waypoint& a = points_[i];
   const Waypoint& b = points_[i + 1];
   const LegProfile& leg = legs_[i];

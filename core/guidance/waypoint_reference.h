@@ -45,6 +45,8 @@ class WaypointReference {
   control::FlatReference Sample(double t) const;
   double duration() const { return t_end_; }  // time the last waypoint is reached [s]
   double final_leg_start() const { return t_start_.back(); }  // [s]
+  // The leg flown at time t: 0 while heading for waypoints[0], and so on.
+  size_t LegIndex(double t) const;
   const Waypoint& goal() const { return points_.back(); }
 
  private:

@@ -1,13 +1,13 @@
 #include "sim/render/gl_context.h"
 
-#include <GL/osmesa.h>
-
 #include <algorithm>
 #include <atomic>
 #include <memory>
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include <GL/osmesa.h>
 
 namespace saa::sim {
 namespace {

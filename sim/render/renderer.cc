@@ -1,7 +1,5 @@
 #include "sim/render/renderer.h"
 
-#include <GL/osmesa.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -52,21 +50,21 @@ std::string ModelName(const mjModel* m) { return m->names != nullptr ? std::stri
 
 struct Renderer::Impl {
   const mjModel* m = nullptr;
-  mjData* d = nullptr;                  // state of the last UpdateScene; null before it
-  mjvScene scn;                         // geoms [0, built_ngeom) from the last build, then appended ones
-  mjrContext con;                       // GL resources (offscreen FBO, textures, meshes) of m
-  bool scene_made = false;              // whether scn holds allocations to free
-  bool context_made = false;            // whether con holds GL resources to free
+  mjData* d = nullptr;        // state of the last UpdateScene; null before it
+  mjvScene scn;               // geoms [0, built_ngeom) from the last build, then appended ones
+  mjrContext con;             // GL resources (offscreen FBO, textures, meshes) of m
+  bool scene_made = false;    // whether scn holds allocations to free
+  bool context_made = false;  // whether con holds GL resources to free
   mjvOption camera_opt = CameraViewOptions();
-  mjvCamera scene_cam;                  // the camera the scene is built with; each view then sets its own
-  int built_ngeom = 0;                  // geoms the last mjv_updateScene wrote
-  bool built_for_cameras = false;       // whether scn was last built with camera_opt
-  double near_m = 0;                    // near clipping plane [m]
-  double far_m = 0;                     // far clipping plane [m]
-  bool has_skybox = false;              // whether m has a skybox texture
-  cv::Mat3b raw_rgb;                    // read-back in MuJoCo's bottom-up row order, R, G, B
-  cv::Mat1f raw_depth;                  // read-back depth buffer in [0, 1], bottom-up
-  cv::Mat1b raw_gray;                   // gray of raw_rgb, bottom-up
+  mjvCamera scene_cam;             // the camera the scene is built with; each view then sets its own
+  int built_ngeom = 0;             // geoms the last mjv_updateScene wrote
+  bool built_for_cameras = false;  // whether scn was last built with camera_opt
+  double near_m = 0;               // near clipping plane [m]
+  double far_m = 0;                // far clipping plane [m]
+  bool has_skybox = false;         // whether m has a skybox texture
+  cv::Mat3b raw_rgb;               // read-back in MuJoCo's bottom-up row order, R, G, B
+  cv::Mat1f raw_depth;             // read-back depth buffer in [0, 1], bottom-up
+  cv::Mat1b raw_gray;              // gray of raw_rgb, bottom-up
 
   ~Impl() {
     if (context_made) {
@@ -107,10 +105,7 @@ struct Renderer::Impl {
     scn.ngeom = ngeom;
     mjr_render(viewport, &scn, &con);
     scn.ngeom = all;
-    // Rows are packed (3 * width bytes) whatever the width.
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    mjr_readPixels(raw_rgb.data, want_depth ? reinterpret_cast<float*>(raw_depth.data) : nullptr,
-                   viewport, &con);
+    mjr_readPixels(raw_rgb.data, want_depth ? raw_depth.ptr<float>() : nullptr, viewport, &con);
   }
 
   // The read-back as a top-down view, for the camera the scene holds now.
@@ -170,15 +165,15 @@ Renderer::Renderer(const mjModel* m) : impl_(std::make_unique<Impl>()) {
   const int max_size = GlMaxFramebufferSize();
   if (w < 1 || h < 1 || w > max_size || h > max_size) {
     throw InputError("model '" + ModelName(m) + "': <visual><global offwidth offheight> is " +
-                     std::to_string(w) + " x " + std::to_string(h) +
-                     "; expected a framebuffer size in [1, " + std::to_string(max_size) + "] px");
+                     std::to_string(w) + " x " + std::to_string(h) + "; expected a framebuffer size in [1, " +
+                     std::to_string(max_size) + "] px");
   }
   s.near_m = m->vis.map.znear * m->stat.extent;
   s.far_m = m->vis.map.zfar * m->stat.extent;
   if (!(s.near_m > 0 && s.far_m > s.near_m)) {
-    throw InputError("model '" + ModelName(m) + "': <visual><map znear zfar> times the extent gives clip planes " +
-                     std::to_string(s.near_m) + " m and " + std::to_string(s.far_m) +
-                     " m; expected 0 < near < far");
+    throw InputError(
+        "model '" + ModelName(m) + "': <visual><map znear zfar> times the extent gives clip planes " +
+        std::to_string(s.near_m) + " m and " + std::to_string(s.far_m) + " m; expected 0 < near < far");
   }
   for (int t = 0; t < m->ntex; ++t) {
     s.has_skybox = s.has_skybox || m->tex_type[t] == mjTEXTURE_SKYBOX;
@@ -241,8 +236,8 @@ RenderedView Renderer::RenderFree(const mjvCamera& cam, const mjvOption& opt, bo
   Impl& s = *impl_;
   s.RequireScene();
   mjvCamera c = cam;  // mjv_updateScene writes a tracking camera's lookat
-  s.Build(opt, &c);
   s.built_for_cameras = false;
+  s.Build(opt, &c);
   s.Raster(s.scn.ngeom, want_depth);
   return s.Convert(true, want_depth);
 }

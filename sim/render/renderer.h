@@ -11,15 +11,15 @@ namespace saa::sim {
 
 // One rendered view. Rows run top-down (row 0 is the top of the image), columns
 // left to right, as in OpenCV; MuJoCo's bottom-up rows are already flipped.
+// Sky is where no geom was hit before the far plane (zfar * extent). MuJoCo draws
+// a skybox as a cube of half-size 0.7 * far around the camera that writes depth,
+// so with a skybox, anything 0.69 * far or more along the pixel's ray counts as
+// sky too: geoms that far (usually hundreds of metres) read as +inf.
 struct RenderedView {
   cv::Mat1b gray;     // luminance from RGB, height x width
   cv::Mat3b rgb;      // channels in R, G, B order (not OpenCV's B, G, R), height x width; empty unless asked
   cv::Mat1f depth_m;  // z-depth along the optical axis [m], height x width; +inf for sky; empty unless asked
 };
-// Sky is where no geom was hit before the far plane (zfar * extent). MuJoCo draws
-// a skybox as a cube of half-size 0.7 * far around the camera that writes depth,
-// so with a skybox, anything 0.69 * far or more along the pixel's ray counts as
-// sky too: geoms that far (hundreds of metres) read as +inf.
 
 // Renders a model's cameras with the process-wide OSMesa context (gl_context.h).
 // It owns the model's mjvScene and mjrContext; the model must outlive it.

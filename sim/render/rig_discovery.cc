@@ -54,8 +54,8 @@ Eigen::Isometry3d CameraPoseInBody(const mjModel* m, int cam) {
 }
 
 // The rig of one complete pair, after checking that it is a rectified stereo pair.
-RigBinding BindPair(const mjModel* m, const std::string& body, const std::string& pair, int cam_l,
-                    int cam_r, int width, int height) {
+RigBinding BindPair(const mjModel* m, const std::string& body, const std::string& pair, int cam_l, int cam_r,
+                    int width, int height) {
   const std::string name_l = pair + "_l";
   const std::string name_r = pair + "_r";
   for (int cam : {cam_l, cam_r}) {
@@ -71,8 +71,8 @@ RigBinding BindPair(const mjModel* m, const std::string& body, const std::string
   }
   if (std::abs(m->cam_fovy[cam_r] - fovy_deg) > kMaxFovyMismatch_deg) {
     throw InputError("camera '" + name_r + "' on body '" + body + "': fovy " +
-                     std::to_string(m->cam_fovy[cam_r]) + " deg; expected the same as '" + name_l +
-                     "' (" + std::to_string(fovy_deg) + " deg)");
+                     std::to_string(m->cam_fovy[cam_r]) + " deg; expected the same as '" + name_l + "' (" +
+                     std::to_string(fovy_deg) + " deg)");
   }
   const Eigen::Isometry3d X_BL = CameraPoseInBody(m, cam_l);
   const Eigen::Isometry3d X_BR = CameraPoseInBody(m, cam_r);
@@ -85,8 +85,8 @@ RigBinding BindPair(const mjModel* m, const std::string& body, const std::string
   const Eigen::Vector3d p_LR_L = X_BL.inverse() * X_BR.translation();  // R's position in L [m]
   if (!(p_LR_L.x() > kMaxOffAxis_m) || std::hypot(p_LR_L.y(), p_LR_L.z()) > kMaxOffAxis_m) {
     std::ostringstream msg;
-    msg << "camera '" << name_r << "' on body '" << body << "': sits at (" << p_LR_L.x() << ", "
-        << p_LR_L.y() << ", " << p_LR_L.z() << ") m in '" << name_l
+    msg << "camera '" << name_r << "' on body '" << body << "': sits at (" << p_LR_L.x() << ", " << p_LR_L.y()
+        << ", " << p_LR_L.z() << ") m in '" << name_l
         << "' (x right, y down, z forward); expected it displaced along +x, to the image's right";
     throw InputError(msg.str());
   }

@@ -1,9 +1,8 @@
 #include "sim/render/gl_context.h"
 
-#include <GL/osmesa.h>
-
 #include <thread>
 
+#include <GL/osmesa.h>
 #include <gtest/gtest.h>
 
 namespace saa::sim {

@@ -1,7 +1,9 @@
 #include "sim/render/renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -54,7 +56,8 @@ cv::Point2d DominantCentroid(const cv::Mat3b& rgb, int c) {
 TEST(RendererTest, DepthIsZDepthOfATexturedPlaneFacingTheCameraAt5m) {
   const ModelPtr m = LoadModel(R"(
 <mujoco>
-  <statistic extent="10" center="0 0 0"/>)" + kVisual + R"(
+  <statistic extent="10" center="0 0 0"/>)" +
+                               kVisual + R"(
   <asset>
     <texture name="checker" type="cube" builtin="checker" rgb1="0.9 0.9 0.9" rgb2="0.1 0.1 0.1"
              width="64" height="64"/>
@@ -218,8 +221,9 @@ TEST(RendererTest, AppendedGeomsShowInFreeViewsUntilTheNextUpdate) {
 }
 
 TEST(RendererTest, ImagesAreUprightNotMirroredAndCentredAtTheMiddlePixel) {
-  // An odd framebuffer size: rows of 3 * 161 bytes are not 4-byte aligned, and the
-  // principal point (80, 60) falls on a pixel centre.
+  // An odd framebuffer size: rows of 3 * 161 bytes are not 4-byte aligned, which
+  // shears the image unless the read-back packs them, and the principal point
+  // (80, 60) falls on a pixel centre.
   const ModelPtr m = LoadModel(R"(
 <mujoco>
   <visual><global offwidth="161" offheight="121"/><quality offsamples="0" shadowsize="0"/></visual>
@@ -251,10 +255,13 @@ TEST(RendererTest, ImagesAreUprightNotMirroredAndCentredAtTheMiddlePixel) {
 std::string SkyModel(bool skybox) {
   return R"(
 <mujoco>
-  <statistic extent="4" center="0 0 0"/>)" + kVisual + R"(
-  <asset>)" + (skybox ? R"(
+  <statistic extent="4" center="0 0 0"/>)" +
+         kVisual + R"(
+  <asset>)" +
+         (skybox ? R"(
     <texture type="skybox" builtin="gradient" rgb1="0.4 0.6 0.8" rgb2="0 0 0" width="32" height="32"/>)"
-                      : "") + R"(
+                 : "") +
+         R"(
   </asset>
   <worldbody>
     <geom type="plane" size="20 20 1" rgba="0.5 0.5 0.5 1"/>

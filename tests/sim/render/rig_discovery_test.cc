@@ -74,6 +74,7 @@ TEST(RigDiscoveryTest, PoseOfACameraYawedBy90DegIsInTheOpenCvFrame) {
   ASSERT_EQ(rigs.size(), 4u);
   // Front: x_C = -y_B (right), y_C = -z_B (down), z_C = +x_B (forward).
   Eigen::Matrix3d R_BL_front;
+  // clang-format off
   R_BL_front << 0, 0, 1,
                -1, 0, 0,
                 0, -1, 0;
@@ -82,6 +83,7 @@ TEST(RigDiscoveryTest, PoseOfACameraYawedBy90DegIsInTheOpenCvFrame) {
   R_BL_left << 1, 0, 0,
                0, 0, 1,
                0, -1, 0;
+  // clang-format on
   EXPECT_TRUE(rigs[0].rig.X_BL.linear().isApprox(R_BL_front, kTol)) << rigs[0].rig.X_BL.linear();
   EXPECT_TRUE(rigs[1].rig.X_BL.linear().isApprox(R_BL_left, kTol)) << rigs[1].rig.X_BL.linear();
   const Eigen::Matrix3d R_yaw90 = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -102,10 +104,11 @@ TEST(RigDiscoveryTest, PosesAgreeWithMuJoCoCameraPosesOfATiltedBody) {
     SCOPED_TRACE(b.rig.name);
     const Eigen::Isometry3d X_WL = X_WB * b.rig.X_BL;
     // cam_xmat is row-major.
-    const Eigen::Matrix3d R_WLm = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
-        d->cam_xmat + 9 * b.cam_l);
+    const Eigen::Matrix3d R_WLm =
+        Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->cam_xmat + 9 * b.cam_l);
     EXPECT_TRUE(X_WL.linear().isApprox(R_WLm * R_CmC, kTol));
-    EXPECT_TRUE(X_WL.translation().isApprox(Eigen::Map<const Eigen::Vector3d>(d->cam_xpos + 3 * b.cam_l), kTol));
+    EXPECT_TRUE(
+        X_WL.translation().isApprox(Eigen::Map<const Eigen::Vector3d>(d->cam_xpos + 3 * b.cam_l), kTol));
     // R is at (baseline, 0, 0) in L.
     const Eigen::Vector3d p_WR = X_WL * Eigen::Vector3d(b.rig.baseline_m, 0, 0);
     EXPECT_TRUE(p_WR.isApprox(Eigen::Map<const Eigen::Vector3d>(d->cam_xpos + 3 * b.cam_r), kTol));
@@ -168,17 +171,17 @@ TEST(RigDiscoveryTest, RejectsMismatchedOrientations) {
 
 TEST(RigDiscoveryTest, RejectsARightCameraNotAlongPlusXOfTheLeft) {
   // On the image's left (swapped cameras).
-  ExpectInputError(
-      DroneWith(std::string(kFrontL) + R"(<camera name="front_r" pos="0.13 0.225 0" xyaxes="0 -1 0 0 0 1"/>)"),
-      {"front_r", "+x"});
+  ExpectInputError(DroneWith(std::string(kFrontL) +
+                             R"(<camera name="front_r" pos="0.13 0.225 0" xyaxes="0 -1 0 0 0 1"/>)"),
+                   {"front_r", "+x"});
   // 1 cm below the left camera's x axis.
-  ExpectInputError(
-      DroneWith(std::string(kFrontL) + R"(<camera name="front_r" pos="0.13 -0.075 -0.01" xyaxes="0 -1 0 0 0 1"/>)"),
-      {"front_r", "+x"});
+  ExpectInputError(DroneWith(std::string(kFrontL) +
+                             R"(<camera name="front_r" pos="0.13 -0.075 -0.01" xyaxes="0 -1 0 0 0 1"/>)"),
+                   {"front_r", "+x"});
   // Ahead of it, along the optical axis.
-  ExpectInputError(
-      DroneWith(std::string(kFrontL) + R"(<camera name="front_r" pos="0.28 0.075 0" xyaxes="0 -1 0 0 0 1"/>)"),
-      {"front_r", "+x"});
+  ExpectInputError(DroneWith(std::string(kFrontL) +
+                             R"(<camera name="front_r" pos="0.28 0.075 0" xyaxes="0 -1 0 0 0 1"/>)"),
+                   {"front_r", "+x"});
 }
 
 TEST(RigDiscoveryTest, RejectsDifferentFovys) {

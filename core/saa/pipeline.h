@@ -1,0 +1,98 @@
+// Seed 000's Algorithm 1 in one place: three stereo pairs' images to an avoid
+// decision (DESIGN section 4). Per perception frame:
+//   1. census stereo per pair, reprojection of valid pixels into the grid frame G
+//      (equations 1-2, step 1, all pairs into one cloud);
+//   2. the non-uniform OG and the connected-component filter (step 2);
+//   3. the temporal filter (steps 3-9, equations 3-6);
+//   4. threats in the safety bubble and the avoid search (steps 10-19, eqs. 7-8).
+// The pipeline sees images, camera models, its own attitude, position, velocity and
+// altitude, and the waypoint: no ground truth and no simulator types.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "core/avoid/avoid.h"
+#include "core/geometry/camera.h"
+#include "core/grid/grid_frame.h"
+#include "core/stereo/block_matcher.h"
+#include "core/tracking/temporal_filter.h"
+
+namespace saa {
+
+struct SaaParams {
+  stereo::MatcherParams stereo;       // census 9x9, Hamming 11x11, D = 64
+  grid::GridParams grid;              // 0.5 m ROI, 2 m shell, 20 m range, threshold 20
+  grid::CcParams cc;                  // 26-connected, drop components of < n cells
+  tracking::TemporalParams temporal;  // T = 0.01, L = 5
+  avoid::AvoidParams avoid;           // s = 1.5 m, lattice D_grid / 2
+};
+
+struct StereoImages {
+  cv::Mat1b left, right;  // rectified gray pair, one rig
+};
+
+// What the drone knows at the frame's time stamp.
+struct FrameInput {
+  std::vector<StereoImages> pairs;                          // one per rig, the Pipeline's order
+  Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();       // attitude (possibly noisy)
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();           // own position, world [m]
+  Eigen::Vector3d waypoint_W = Eigen::Vector3d::Zero();     // W_n, world [m]
+  double altitude_m = 0;                                    // height of B above the ground [m]
+};
+
+// Wall-clock time of each stage of one frame [ms].
+struct StageTimes {
+  double census_ms = 0, match_ms = 0;  // stereo, summed over the pairs
+  double og_ms = 0;                    // reprojection and binning
+  double cc_ms = 0, temporal_ms = 0, avoid_ms = 0;
+};
+
+struct Decision {
+  avoid::AvoidDecision avoid;  // kind, case, radius, setpoint in G, threats
+  Eigen::Vector3d setpoint_W = Eigen::Vector3d::Zero();  // V^_{n+1} in the world [m]
+  grid::GridFrame grid;         // OG, CC result, objects (centres in G)
+  tracking::TemporalFrame temporal;  // per-object displacement, probability, verdict
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  // this frame's G
+  int num_points = 0;           // reprojected points binned
+  StageTimes times;
+};
+
+class Pipeline {
+ public:
+  // Throws std::invalid_argument for bad parameters (from the stages).
+  Pipeline(std::vector<geometry::StereoRig> rigs, const SaaParams& params);
+
+  // Step 1's stereo: one disparity image per pair (kInvalidDisparity where none).
+  std::vector<cv::Mat1f> Match(const std::vector<StereoImages>& pairs, StageTimes* times);
+  // The whole frame: Match, then Decide.
+  Decision Process(const FrameInput& in);
+  // Everything after stereo, for given disparities (noise may have been added).
+  Decision Decide(const std::vector<cv::Mat1f>& disparities, const FrameInput& in, StageTimes times = {});
+  // A dropped frame: the temporal filter skips a slot.
+  void SkipFrame() { temporal_.SkipFrame(); }
+
+  // The grid frame G of a pose: at B, gravity-aligned, turning with B's yaw.
+  static Eigen::Isometry3d GridFrame(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& p_WB);
+  // Valid pixels of all pairs as points in the G of (R_WB, p_WB), beyond-range dropped.
+  std::vector<Eigen::Vector3d> PointsInGrid(const std::vector<cv::Mat1f>& disparities,
+                                            const Eigen::Matrix3d& R_WB) const;
+
+  const std::vector<geometry::StereoRig>& rigs() const { return rigs_; }
+  const SaaParams& params() const { return params_; }
+  const tracking::TemporalFilter& temporal() const { return temporal_; }
+  // G of the last processed frame (frame n-1 for the next one).
+  const Eigen::Isometry3d& previous_X_WG() const { return previous_X_WG_; }
+
+ private:
+  std::vector<geometry::StereoRig> rigs_;
+  SaaParams params_;
+  stereo::CensusMatcher matcher_;
+  tracking::TemporalFilter temporal_;
+  Eigen::Isometry3d previous_X_WG_ = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Vector3d> points_;  // reused between frames
+};
+
+}  // namespace saa

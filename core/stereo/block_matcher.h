@@ -1,0 +1,111 @@
+// Census block matcher (seed 000, "Object Sensing Algorithm"; DESIGN section 4,
+// step 3): census codes of both images, the Hamming distance summed over an
+// n_h x n_h window for every disparity d in [0, D), winner-take-all, a parabola
+// through the costs at d-1, d, d+1 for sub-pixel, then switchable post-processing.
+//
+// Output: a disparity image (core/stereo/disparity.h) in the left image's grid;
+// kInvalidDisparity marks rejected pixels and the borders where the windows or
+// the disparity range do not fit: x < m + D - 1, x > W - 1 - m, y < m or
+// y > H - 1 - m, with margin m = n_c/2 + n_h/2.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/stereo/census.h"
+#include "core/stereo/disparity.h"
+
+namespace saa::stereo {
+
+// How the integer winner is refined to sub-pixel from C(d-1), C(d), C(d+1).
+enum class SubpixelFit {
+  kNone,         // integer disparities
+  kParabola,     // vertex of the parabola through the three costs (the spec)
+  kEquiangular,  // vertex of two lines of opposite slope: fits the V-shaped
+                 // census cost better (less pull toward integers)
+};
+
+struct MatcherParams {
+  int census_window = 9;         // n_c, odd in [3, 9]: the paper's 9x9 gives 80 bits
+  int aggregation_window = 11;   // n_h, odd: the paper's 11x11 Hamming window
+  int num_disparities = 64;      // D, searched d in [0, D); multiple of 64 up to 256 (SIMD lanes)
+  bool lr_check = true;          // reject where left and right winners disagree (occlusions)
+  int lr_max_diff_px = 1;        // |d_L(x) - d_R(x - d_L)| allowed, integer winners [px]
+  bool texture_check = true;     // reject windows too flat to match
+  double texture_min_grad = 2.0;  // min mean |I(x+1) - I(x-1)| over the n_h window [grey
+                                  // levels]; a flat rendered surface has 0, sensor noise ~1-3
+  bool uniqueness_check = true;  // reject ambiguous minima (repetitive texture)
+  double uniqueness_ratio = 0.03;  // valid only if second-best > (1 + ratio) * best, the
+                                   // best's neighbours d+-1 excluded; 3% keeps smooth slopes
+  SubpixelFit subpixel = SubpixelFit::kParabola;  // the spec's sub-pixel step
+  bool allow_simd = true;        // AVX-512 kernels when the CPU has them; false = scalar path
+};
+
+// Wall-clock time of the stages of the last Compute call [ms] (steady_clock).
+struct StageTimes {
+  double census_ms = 0;  // census transform of both images
+  double match_ms = 0;   // cost, aggregation, winner-take-all and post-processing
+};
+
+// Aggregated cost of a (pixel, disparity) that was not computed or cannot exist
+// (its right window would leave the image).
+inline constexpr uint16_t kInfeasibleCost = 0x7FFF;
+
+// The matcher keeps its buffers (census codes, a rolling window of n_h cost rows,
+// column sums, one row of results) between calls, so steady-state calls do not
+// allocate. It never holds a W x H x D cost volume. Not thread-safe; use one per
+// thread.
+class CensusMatcher {
+ public:
+  // Throws std::invalid_argument for out-of-range parameters.
+  explicit CensusMatcher(const MatcherParams& params = {});
+
+  // Disparity of the rectified 8-bit grey pair; `disparity` is reused if it has
+  // the right size. Throws std::invalid_argument for empty, non-CV_8UC1 or
+  // differently sized images, or images smaller than MinWidth() x MinHeight().
+  void Compute(const cv::Mat& left, const cv::Mat& right, cv::Mat1f& disparity);
+  cv::Mat1f Compute(const cv::Mat& left, const cv::Mat& right);
+
+  // The fast path's aggregated Hamming costs of image row y, for testing:
+  // a D x W CV_16U matrix, element (d, x) = the cost of left pixel x at disparity
+  // d; kInfeasibleCost where not computed (rows and columns within m of the
+  // border, and x - d < m). Runs the same kernels as Compute, with the columns
+  // the left-right check needs (x >= m) whatever lr_check says.
+  cv::Mat AggregatedCostsOfRow(const cv::Mat& left, const cv::Mat& right, int y);
+
+  StageTimes last_times() const { return times_; }
+  const MatcherParams& params() const { return params_; }
+  // "avx512" or "scalar": the kernels Compute runs on this CPU with these params.
+  std::string_view kernel_name() const;
+  // Smallest image accepted: one valid output pixel.
+  int MinWidth() const;
+  int MinHeight() const;
+
+ private:
+  void Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* disparity, int debug_row,
+           cv::Mat* debug_costs);
+
+  MatcherParams params_;
+  bool simd_ = false;            // kernels in use
+  StageTimes times_;
+  CensusImage census_left_;
+  CensusImage census_right_;
+  std::vector<uint16_t> cost_ring_;   // [n_h][W][D] raw Hamming costs of the last n_h rows
+  std::vector<uint16_t> right_words_;  // SIMD: right codes of one row as 16-bit words
+  std::vector<uint32_t> left_splat_;   // SIMD: left code words of one row, splatted
+  std::vector<uint16_t> col_sums_;    // [W][D] costs summed over the n_h rows around y
+  std::vector<uint16_t> row_costs_;   // [W][D] aggregated costs of one row (scalar path)
+  std::vector<int32_t> texture_cols_;  // [W] |I(x+1) - I(x-1)| summed over n_h rows
+  // Per-row winner-take-all results, indexed by x.
+  std::vector<int16_t> best_d_;       // winning integer disparity of left pixel x
+  std::vector<uint16_t> best_cost_;   // its cost
+  std::vector<uint16_t> cost_minus_;  // cost at best - 1 (kInfeasibleCost if none)
+  std::vector<uint16_t> cost_plus_;   // cost at best + 1 (kInfeasibleCost if none)
+  std::vector<uint8_t> unique_ok_;     // passed the uniqueness test
+  std::vector<int16_t> right_d_;      // winning disparity of right pixel x (-1 if none)
+};
+
+}  // namespace saa::stereo

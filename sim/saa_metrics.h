@@ -1,0 +1,52 @@
+// Near-miss and perception metrics of a closed-loop run (DESIGN section 7), and
+// the logs behind them: clearance.csv and decisions.csv.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/ground_truth.h"
+#include "sim/perception.h"
+
+namespace saa::sim {
+
+class SaaMetrics {
+ public:
+  SaaMetrics(double near_miss_m, double bubble_radius_m) : near_miss_m_(near_miss_m), bubble_m_(bubble_radius_m) {}
+
+  // One control step of ground truth: obstacle clearance, and the distance from the
+  // CoM to the nearest obstacle surface (inside the bubble when < s). dt is the step.
+  void AddClearance(double t, double dt, const Clearance& c, double com_distance_m, const std::string& nearest,
+                    bool log_row);
+  // One perception frame and what became of its decision.
+  void AddFrame(const PerceptionFrame& f);
+  void AddCommand(double t, avoid::AvoidKind kind);  // a decision that took effect
+
+  // Adds the metrics to j (timings under "timing_ms": p50/p95 per stage).
+  void Write(nlohmann::json& j, bool saa_enabled) const;
+  std::string ClearanceCsv() const { return clearance_csv_; }
+  std::string DecisionsCsv() const { return decisions_csv_; }
+
+ private:
+  double near_miss_m_, bubble_m_;
+  double min_clearance_ = INFINITY, min_ground_ = INFINITY;
+  int near_miss_count_ = 0;
+  bool in_near_miss_ = false;
+  double near_miss_time_ = 0, bubble_time_ = 0;
+  int avoid_commands_ = 0, brake_commands_ = 0, frames_ = 0, dropped_ = 0;
+  double first_avoid_ = -1;
+  long probable_cells_ = 0, probable_matched_ = 0, truth_cells_ = 0, truth_matched_ = 0;
+  long noise_cells_ = 0, noise_rejected_ = 0;
+  double bad1_sum_ = 0, density_sum_ = 0;
+  int scored_ = 0;
+  std::vector<double> census_, match_, og_, cc_, temporal_, avoid_, render_;  // [ms] per frame
+  std::string clearance_csv_ = "t,clearance_m,nearest_geom,com_to_obstacle_m,ground_m\n";
+  std::string decisions_csv_ =
+      "t,dropped,points,objects,cc_removed,probable,improbable,threats,decision,case,radius_m,"
+      "setpoint_x,setpoint_y,setpoint_z,sigma_m,noise_cells,noise_rejected,census_ms,match_ms,og_ms,"
+      "cc_ms,temporal_ms,avoid_ms,render_ms\n";
+};
+
+}  // namespace saa::sim
