@@ -18,7 +18,10 @@ int RunScenarioCommand(const RunCommand& cmd) {
   Simulation sim(scenario);  // compiles and binds: model errors surface here
   RunResult result;
   try {
-    result = sim.Run();
+    RunOptions opt;
+    opt.images = cmd.images == "every" ? ImageMode::kEvery : cmd.images == "none" ? ImageMode::kNone : ImageMode::kEvents;
+    opt.images_dir = cmd.out_dir + "/images";
+    result = sim.Run(opt);
   } catch (const std::exception& e) {
     // A run that throws is a crash, recorded like any other result.
     result.outcome = Outcome::kCrash;

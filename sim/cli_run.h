@@ -11,6 +11,7 @@ struct RunCommand {
   std::string out_dir;              // --out
   std::vector<std::string> sets;    // --set key.path=value
   bool quiet = false;               // --quiet: no summary line
+  std::string images = "events";    // --images none|events|every, into DIR/images/
 };
 
 // Validates everything first (bad input throws InputError, before any output is

@@ -37,9 +37,10 @@ using RowMajor3d = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// GJK stops when an iteration improves the distance by less than this [m]: far
-// below metric resolution (cm), and cheap for polytopes, where GJK ends exactly.
-constexpr double kGjkTolerance = 1e-7;
+// libccd's GJK stops once an iteration gains less than this [m]. On smooth shapes
+// the gain shrinks faster than the error: at 1e-7, ellipsoid distances were off
+// by up to 1e-5 m; at 1e-9 by < 1e-8 m, at no measurable cost (polytopes end exactly).
+constexpr double kGjkTolerance = 1e-9;
 
 // Axis-aligned box in the world [m].
 struct Aabb {

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out_dir, "Output folder (metrics.json, trajectory.csv)")->required();
   run_cmd->add_option("--set", run.sets, "Override a scenario key: key.path=value (repeatable)");
   run_cmd->add_flag("--quiet", run.quiet, "Print nothing on success");
+  run_cmd->add_option("--images", run.images, "Diagnostic images: none, events (frames that avoid) or every")
+      ->check(CLI::IsMember({"none", "events", "every"}));
 
   saa::sim::StereoCommand st;
   CLI::App* stereo_cmd = app.add_subcommand("stereo", "Census stereo on any rectified pair of images");
