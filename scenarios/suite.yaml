@@ -3,3 +3,8 @@
 scenarios:
   - hover.yaml
   - waypoints.yaml
+  - tree_approach.yaml
+  - thrown_box.yaml
+  - side_threat.yaml
+  - forest.yaml
+  - noisy_tree.yaml

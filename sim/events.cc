@@ -23,6 +23,7 @@ std::vector<BoundEvent> BindEvents(const mjModel* m, const std::vector<Event>& e
       b.qvel_adr = m->jnt_dofadr[j];
     }
     b.mocap_id = m->body_mocapid[b.body_id];
+    b.weight_n = m->body_subtreemass[b.body_id] * -m->opt.gravity[2];
     if (b.event.kind == Event::Kind::kLaunch && b.qvel_adr < 0) {
       throw InputError(key + ": body '" + b.event.body + "' needs a free joint to be launched");
     }
@@ -34,9 +35,12 @@ std::vector<BoundEvent> BindEvents(const mjModel* m, const std::vector<Event>& e
   return out;
 }
 
+void EndLift(mjData* d, const BoundEvent& b) { d->xfrc_applied[6 * b.body_id + 2] = 0; }
+
 void ApplyEvent(const mjModel* m, mjData* d, const BoundEvent& b) {
   (void)m;
   const Event& e = b.event;
+  if (e.kind == Event::Kind::kLaunch && e.lift_s > 0) d->xfrc_applied[6 * b.body_id + 2] = b.weight_n;
   if (b.qpos_adr >= 0) {
     double* q = d->qpos + b.qpos_adr;
     if (e.p_W) {

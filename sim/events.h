@@ -20,6 +20,7 @@ struct Event {
   std::optional<double> yaw;                 // new heading [rad]
   Eigen::Vector3d v_W = Eigen::Vector3d::Zero();  // launch velocity, world [m/s]
   Eigen::Vector3d w_W = Eigen::Vector3d::Zero();  // launch spin, world [rad/s]
+  double lift_s = 0;  // launch: the body's weight is cancelled this long [s] (0: ballistic)
 };
 
 // An event bound to a compiled model.
@@ -28,6 +29,7 @@ struct BoundEvent {
   int body_id = -1;
   int qpos_adr = -1, qvel_adr = -1;  // free joint slots, or -1
   int mocap_id = -1;                 // mocap index, or -1
+  double weight_n = 0;               // the body subtree's weight [N]
 };
 
 // Checks that each event's body exists and can be moved (a free joint for launch;
@@ -35,7 +37,10 @@ struct BoundEvent {
 std::vector<BoundEvent> BindEvents(const mjModel* m, const std::vector<Event>& events,
                                    const std::string& where);
 
-// Applies e to d (positions and velocities; call mj_forward after if needed).
+// Applies e to d (positions and velocities; call mj_forward after if needed). A launch
+// with lift_s > 0 also sets an upward applied force equal to the body's weight;
+// EndLift removes it.
 void ApplyEvent(const mjModel* m, mjData* d, const BoundEvent& e);
+void EndLift(mjData* d, const BoundEvent& e);
 
 }  // namespace saa::sim

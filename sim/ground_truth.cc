@@ -38,8 +38,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // libccd's GJK stops once an iteration gains less than this [m]. On smooth shapes
-// the gain shrinks faster than the error: at 1e-7, ellipsoid distances were off
-// by up to 1e-5 m; at 1e-9 by < 1e-8 m, at no measurable cost (polytopes end exactly).
+// the gain shrinks faster than the error: at 1e-7, ellipsoid distances were off by
+// up to 1e-5 m; at 1e-9 by < 1e-6 m, at no measurable cost (polytopes end exactly).
+// FCL's own GJK (GST_INDEP) is more precise, but reports -1 (contact) when it runs
+// out of iterations; libccd returns its best distance so far.
 constexpr double kGjkTolerance = 1e-9;
 
 // Axis-aligned box in the world [m].

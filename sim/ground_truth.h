@@ -17,7 +17,7 @@ struct ObstacleInfo {
   int geom_id = -1;
   std::string name;       // MuJoCo geom name; empty if unnamed
   std::string type;       // "plane", "sphere", "capsule", "ellipsoid", "cylinder", "box", "mesh"
-  Eigen::Vector3d size;   // MuJoCo's geom_size: half-lengths, radii, semi-axes [m]
+  Eigen::Vector3d size;   // MuJoCo's geom_size: half-lengths, radii, semi-axes (mesh: its box's half-sizes) [m]
   Eigen::Vector3d p_W;    // geom origin in the world [m]
   Eigen::Matrix3d R_W;    // geom orientation, geom-frame vectors to world
   bool is_plane = false;  // planes are ground, not obstacles
@@ -51,22 +51,24 @@ struct GeomShape;  // one geom's description and FCL geometry (ground_truth.cc)
 class GroundTruth {
  public:
   // Copies what it needs from m, which need not outlive it; queries expect an mjData
-  // of the same model. Throws InputError if vehicle_body_id is not a root body with a collision geom,
-  // or a collision geom has a type without a distance model (hfield; plane in the vehicle).
+  // of the same model. Throws InputError if vehicle_body_id is not a root body with a
+  // collision geom, or a collision geom has no distance model (hfield; a vehicle plane).
   GroundTruth(const mjModel* m, int vehicle_body_id);
   ~GroundTruth();
   GroundTruth(GroundTruth&&) noexcept;
   GroundTruth& operator=(GroundTruth&&) noexcept;
 
-  // Obstacle and ground clearance. Obstacles are visited in order of an AABB lower
-  // bound and skipped once the bound exceeds the best distance, so far geoms cost little.
+  // Obstacle and ground clearance. Vehicle-obstacle pairs run through FCL in order
+  // of a lower bound (world AABB and bounding-sphere gaps) until the bound exceeds
+  // the best distance, so far geoms cost little.
   Clearance Compute(const mjData* d) const;
 
   // Distance from the point p_W [m] to the nearest non-plane obstacle surface [m];
   // 0 if the point is inside an obstacle, infinity without obstacles.
   double PointDistance(const mjData* d, const Eigen::Vector3d& p_W) const;
 
-  // Every collision geom outside the vehicle, planes included, at the poses in d.
+  // Every collision geom outside the vehicle, planes included, at the poses in d,
+  // in geom id order.
   std::vector<ObstacleInfo> Obstacles(const mjData* d) const;
 
  private:

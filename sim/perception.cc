@@ -194,10 +194,11 @@ PerceptionFrame Perception::Process(mjData* d, const Eigen::Matrix3d& R_WB, cons
     StageTimes ignored;
     const std::vector<cv::Mat1f> clean_disp = pipeline_.Match(clean, &ignored);
     const std::vector<int> clean_cells = OccupiedCells(in_decision_G(clean_disp, R_WB), ground_z_G, sc_.saa.params.grid);
-    const std::set<int> clean_set(clean_cells.begin(), clean_cells.end());
+    // Within one cell, as the OG scores: a real object's edge cell whose count
+    // crosses the threshold in one pass and not the other is not noise.
     const std::set<int> probable_set(probable_cells.begin(), probable_cells.end());
     for (int c : dec.grid.grid.roi_occupied) {
-      if (clean_set.count(c)) continue;
+      if (MatchedWithinOne({c}, clean_cells, L)) continue;
       ++f.noise_cells;
       f.noise_rejected += probable_set.count(c) == 0;
     }

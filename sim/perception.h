@@ -30,7 +30,8 @@ struct PerceptionFrame {
   // Probable cells vs the ground-truth OG, each side matched within one cell.
   int probable_cells = 0, probable_matched = 0;  // precision = matched / cells
   int truth_cells = 0, truth_matched = 0;        // recall = matched / cells
-  // Noise cells: occupied in this frame but not in its noise-free shadow pass.
+  // Noise cells: occupied ROI cells of this frame with no occupied cell within one
+  // cell in its noise-free shadow pass (same frame, clean images, true attitude).
   int noise_cells = 0, noise_rejected = 0;       // rejected: not probable after CC + temporal
   int blobs = 0;                                 // spurious blobs painted
   // Kept for diagnostic images when asked.

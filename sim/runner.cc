@@ -118,10 +118,8 @@ RunResult Simulation::Run(const RunOptions& opt) {
 
   const Scenario& sc = scenario_;
   const control::Mixer mixer(vehicle_.rotors);
-  guidance::ReferenceLimits evasive = sc.mission.limits;
-  evasive.cruise_speed_mps = sc.saa.evasive_speed_mps;
-  evasive.max_accel_mps2 = sc.saa.evasive_accel_mps2;
-  guidance::MissionGuidance guide(sc.start.p_W, sc.start.yaw, sc.mission.waypoints, sc.mission.limits, evasive);
+  guidance::MissionGuidance guide(sc.start.p_W, sc.start.yaw, sc.mission.waypoints, sc.mission.limits,
+                                  sc.saa.evasive_bandwidth_radps);
   const int steps_per_control = static_cast<int>(std::lround(sc.rates.physics_hz / sc.rates.control_hz));
   const int steps_per_log = static_cast<int>(std::lround(sc.rates.physics_hz / sc.rates.log_hz));
   const int steps_per_frame = static_cast<int>(std::lround(sc.rates.physics_hz / sc.saa.perception_hz));
@@ -145,6 +143,7 @@ RunResult Simulation::Run(const RunOptions& opt) {
   // Decisions wait out the latency before they act: (time they act, decision).
   std::deque<std::pair<double, PerceptionFrame>> pending;
   size_t next_event = 0;
+  std::vector<std::pair<double, const BoundEvent*>> lifts;  // (when the lift ends, launch)
   std::vector<BoundEvent> timeline = events_;
   std::stable_sort(timeline.begin(), timeline.end(), [](const auto& a, const auto& b) { return a.event.t < b.event.t; });
 
@@ -169,8 +168,18 @@ RunResult Simulation::Run(const RunOptions& opt) {
   for (long k = 0; k < n_steps && crash.empty(); ++k) {
     const double t = d->time;
     while (next_event < timeline.size() && timeline[next_event].event.t <= t + 0.5 * dt) {
-      ApplyEvent(m, d, timeline[next_event++]);
+      const BoundEvent& e = timeline[next_event++];
+      ApplyEvent(m, d, e);
+      if (e.event.kind == Event::Kind::kLaunch && e.event.lift_s > 0) lifts.emplace_back(t + e.event.lift_s, &e);
       mj_forward(m, d);
+    }
+    for (auto it = lifts.begin(); it != lifts.end();) {
+      if (it->first <= t + 0.5 * dt) {
+        EndLift(d, *it->second);
+        it = lifts.erase(it);
+      } else {
+        ++it;
+      }
     }
     if (k % steps_per_control == 0) {
       const control::BodyState state = ReadState(m, d, vehicle_);
@@ -179,11 +188,11 @@ RunResult Simulation::Run(const RunOptions& opt) {
       while (!pending.empty() && pending.front().first <= t + 0.5 * dt) {
         const Decision& dec = pending.front().second.decision;
         if (dec.avoid.kind == avoid::AvoidKind::kAvoid) {
-          if (guide.Avoid(t, state.p_WB, yaw, dec.setpoint_W, sc.saa.params.avoid.lattice_spacing_m)) {
+          if (guide.Avoid(t, state.p_WB, state.v_WB_W, yaw, dec.setpoint_W, sc.saa.params.avoid.lattice_spacing_m)) {
             saa_metrics.AddCommand(t, dec.avoid.kind);
           }
         } else if (dec.avoid.kind == avoid::AvoidKind::kBrake) {
-          guide.Brake(t, state.p_WB, yaw);
+          guide.Brake(t, state.p_WB, state.v_WB_W, yaw);
           saa_metrics.AddCommand(t, dec.avoid.kind);
         } else {
           guide.Resume(t, state.p_WB, yaw);

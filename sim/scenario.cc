@@ -15,8 +15,8 @@ void LoadSaa(YamlMap m, SaaConfig* c) {
   c->enabled = m.GetBool("enabled", c->enabled);
   c->perception_hz = m.GetPositive("perception_hz", c->perception_hz);
   c->latency_s = m.GetNonNegative("latency_s", c->latency_s);
-  c->evasive_speed_mps = m.GetPositive("evasive_speed_mps", c->evasive_speed_mps);
-  c->evasive_accel_mps2 = m.GetPositive("evasive_accel_mps2", c->evasive_accel_mps2);
+  c->evasive_bandwidth_radps = m.GetPositive("evasive_bandwidth_radps", c->evasive_bandwidth_radps);
+  c->params.min_altitude_m = m.GetNonNegative("min_altitude_m", c->params.min_altitude_m);
   SaaParams& p = c->params;
   auto count = [](YamlMap& s, const char* key, int fallback, int lo, int hi) {
     const double v = s.GetDouble(key, fallback);
@@ -27,8 +27,11 @@ void LoadSaa(YamlMap m, SaaConfig* c) {
   };
   YamlMap st = m.Sub("stereo");
   p.stereo.num_disparities = count(st, "num_disparities", p.stereo.num_disparities, 64, 256);
+  if (p.stereo.num_disparities % 64) st.Fail("num_disparities", "expected 64, 128, 192 or 256 (SIMD lanes)");
   p.stereo.census_window = count(st, "census_window", p.stereo.census_window, 3, 9);
-  p.stereo.aggregation_window = count(st, "aggregation_window", p.stereo.aggregation_window, 1, 31);
+  if (p.stereo.census_window % 2 == 0) st.Fail("census_window", "expected an odd window");
+  p.stereo.aggregation_window = count(st, "aggregation_window", p.stereo.aggregation_window, 1, 19);
+  if (p.stereo.aggregation_window % 2 == 0) st.Fail("aggregation_window", "expected an odd window");
   p.stereo.lr_check = st.GetBool("lr_check", p.stereo.lr_check);
   p.stereo.lr_max_diff_px = count(st, "lr_max_diff_px", p.stereo.lr_max_diff_px, 0, 64);
   p.stereo.texture_check = st.GetBool("texture_check", p.stereo.texture_check);
@@ -113,7 +116,10 @@ std::vector<Event> LoadEvents(const YAML::Node& node, const std::string& file,
     if (!launch && !e.p_W) m.Fail("position", "a teleport needs a position");
     e.v_W = m.GetVec3("velocity", e.v_W);
     e.w_W = m.GetVec3("spin_dps", Eigen::Vector3d::Zero()) * kDeg;
-    if (!launch && (m.Has("velocity") || m.Has("spin_dps"))) m.Fail("velocity", "only a launch sets velocity and spin");
+    e.lift_s = m.GetNonNegative("lift_s", 0);
+    if (!launch && (m.Has("velocity") || m.Has("spin_dps") || m.Has("lift_s"))) {
+      m.Fail("velocity", "only a launch sets velocity, spin and lift");
+    }
     m.Finish();
     out.push_back(e);
   }

@@ -62,9 +62,11 @@ struct SaaConfig {
   double latency_s = 0.05;         // a decision acts this long after its images [s]; about
                                    // the measured compute time of a frame (render + stereo +
                                    // SAA); fixed, so runs stay deterministic
-  double evasive_speed_mps = 3.0;  // top speed toward an avoid setpoint [m/s]
-  double evasive_accel_mps2 = 8.0; // peak acceleration there [m/s^2]: most of what a
-                                   // thrust/weight of 2 allows, not the cruise limit
+  double evasive_bandwidth_radps = 3.0;  // how fast the evasive reference converges on an
+                                         // avoid setpoint [rad/s]: just under the position
+                                         // loop's 4 rad/s, so its acceleration stays within
+                                         // what the 45 deg tilt limit delivers (2.5-3.5 all
+                                         // pass the suite; faster ones overshoot in attitude)
   SaaParams params;                // the stages' parameters (core/saa/pipeline.h)
 };
 

@@ -15,7 +15,7 @@ namespace {
 // every object, or none.
 std::optional<Eigen::Vector3d> SearchAtRadius(std::span<const Eigen::Vector3d> objects_G,
                                               const Eigen::Vector3d& waypoint_G, double r,
-                                              double h) {
+                                              double h, double floor_z_G) {
   // Only objects with |O| <= 2r can come within r of a candidate (|V| <= r).
   std::vector<Eigen::Vector3d> near;
   for (const Eigen::Vector3d& o : objects_G) {
@@ -35,6 +35,7 @@ std::optional<Eigen::Vector3d> SearchAtRadius(std::span<const Eigen::Vector3d> o
   });
   for (int c : order) {
     const Eigen::Vector3d& v = lattice[c];
+    if (v.z() < floor_z_G) continue;
     // Distances, not squares: with r = s~ = |O_nearest| (eq. 8) V_n itself must fail exactly.
     const bool clear = std::all_of(near.begin(), near.end(),
                                    [&](const Eigen::Vector3d& o) { return (v - o).norm() > r; });
@@ -93,7 +94,7 @@ AvoidDecision DecideAvoid(std::span<const Eigen::Vector3d> probable_objects_G,
   out.kind = AvoidKind::kAvoid;
   out.search_case = 1;
   // Step 11 (case 1, eq. 7).
-  if (const auto v = SearchAtRadius(probable_objects_G, waypoint_G, params.bubble_radius_m, h)) {
+  if (const auto v = SearchAtRadius(probable_objects_G, waypoint_G, params.bubble_radius_m, h, params.floor_z_G)) {
     out.setpoint_G = *v;
     return out;
   }
@@ -103,7 +104,7 @@ AvoidDecision DecideAvoid(std::span<const Eigen::Vector3d> probable_objects_G,
     r = std::min(r, o.norm());  // eq. 8 (a threat is <= s)
   while (true) {
     out.radius_m = r;
-    if (const auto v = SearchAtRadius(probable_objects_G, waypoint_G, r, h)) {  // step 16
+    if (const auto v = SearchAtRadius(probable_objects_G, waypoint_G, r, h, params.floor_z_G)) {  // step 16
       out.setpoint_G = *v;
       return out;
     }

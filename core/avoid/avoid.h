@@ -19,6 +19,8 @@
 //    integer coordinates, most negative first.
 #pragma once
 
+#include <limits>
+
 #include <span>
 #include <vector>
 
@@ -30,6 +32,10 @@ struct AvoidParams {
   double bubble_radius_m = 1.5;     // s: DESIGN 4.8's 1.5 m bubble
   double lattice_spacing_m = 0.25;  // h = D_grid / 2 with the paper's 50 cm grid (DESIGN 4.9)
   double min_radius_m = 0.25;       // halving floor D_grid / 2: below h only V_n itself is left
+  // Candidates below this height in G are not in S [m]. The drone knows its altitude
+  // (as it does for the ground-drop step), and the ground is dropped from the OG, so
+  // without it the search happily picks setpoints under the ground. -inf: the paper's S.
+  double floor_z_G = -std::numeric_limits<double>::infinity();
 };
 
 enum class AvoidKind {

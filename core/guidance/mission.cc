@@ -1,50 +1,81 @@
 #include "core/guidance/mission.h"
 
+#include <cmath>
+
 namespace saa::guidance {
+
+EvasiveReference::EvasiveReference(const Eigen::Vector3d& p0_W, const Eigen::Vector3d& v0_W,
+                                   const Eigen::Vector3d& target_W, double yaw, double bandwidth_radps)
+    : target_(target_W), c0_(p0_W - target_W), c1_(v0_W + bandwidth_radps * (p0_W - target_W)), yaw_(yaw),
+      w_(bandwidth_radps) {}
+
+control::FlatReference EvasiveReference::Sample(double t) const {
+  if (!std::isfinite(w_)) {  // a step: the position loop alone pulls to the target
+    control::FlatReference r;
+    r.p_W = target_;
+    r.yaw = yaw_;
+    return r;
+  }
+  // d/dt [(a + b t) e^(-w t)] = ((b - w a) + (-w b) t) e^(-w t): apply it four times.
+  const double e = std::exp(-w_ * t);
+  Eigen::Vector3d a = c0_, b = c1_;
+  Eigen::Vector3d d[5];
+  for (int k = 0; k < 5; ++k) {
+    d[k] = (a + b * t) * e;
+    const Eigen::Vector3d na = b - w_ * a, nb = -w_ * b;
+    a = na;
+    b = nb;
+  }
+  control::FlatReference r;
+  r.p_W = target_ + d[0];
+  r.v_W = d[1];
+  r.a_W = d[2];
+  r.j_W = d[3];
+  r.s_W = d[4];
+  r.yaw = yaw_;
+  return r;
+}
 
 MissionGuidance::MissionGuidance(const Eigen::Vector3d& p_start_W, double yaw_start,
                                  std::vector<Waypoint> waypoints, const ReferenceLimits& cruise,
-                                 const ReferenceLimits& evasive)
+                                 double evasive_bandwidth_radps)
     : waypoints_(std::move(waypoints)),
       cruise_(cruise),
-      evasive_limits_(evasive),
-      active_(p_start_W, yaw_start, waypoints_, cruise) {}
+      bandwidth_(evasive_bandwidth_radps),
+      mission_(p_start_W, yaw_start, waypoints_, cruise) {}
 
-control::FlatReference MissionGuidance::Sample(double t) const { return active_.Sample(t - t0_); }
+control::FlatReference MissionGuidance::Sample(double t) const {
+  return evasive_ ? evasive_->Sample(t - t0_) : mission_.Sample(t - t0_);
+}
 
 const Waypoint& MissionGuidance::target(double t) const {
-  if (evasive_) return waypoints_[suspended_target_];
-  return waypoints_[first_ + active_.LegIndex(t - t0_)];
+  return waypoints_[evasive_ ? suspended_target_ : MissionTarget(t)];
 }
 
-bool MissionGuidance::on_final_leg(double t) const {
-  return !evasive_ && &target(t) == &waypoints_.back();
-}
+bool MissionGuidance::on_final_leg(double t) const { return !evasive_ && MissionTarget(t) + 1 == waypoints_.size(); }
 
-bool MissionGuidance::Avoid(double t, const Eigen::Vector3d& p_W, double yaw,
+bool MissionGuidance::Avoid(double t, const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double yaw,
                             const Eigen::Vector3d& setpoint_W, double tolerance_m) {
-  if (evasive_ && (active_.goal().p_W - setpoint_W).norm() <= tolerance_m) return false;
-  if (!evasive_) suspended_target_ = first_ + active_.LegIndex(t - t0_);
-  active_ = WaypointReference(p_W, yaw, {Waypoint{setpoint_W, yaw}}, evasive_limits_);
+  if (evasive_ && (evasive_->target() - setpoint_W).norm() <= tolerance_m) return false;
+  if (!evasive_) suspended_target_ = MissionTarget(t);
+  evasive_.emplace(p_W, v_W, setpoint_W, yaw, bandwidth_);
   t0_ = t;
-  evasive_ = true;
   return true;
 }
 
-void MissionGuidance::Brake(double t, const Eigen::Vector3d& p_W, double yaw) {
-  if (!evasive_) suspended_target_ = first_ + active_.LegIndex(t - t0_);
-  active_ = WaypointReference(p_W, yaw, {Waypoint{p_W, yaw}}, evasive_limits_);
+void MissionGuidance::Brake(double t, const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double yaw) {
+  if (!evasive_) suspended_target_ = MissionTarget(t);
+  evasive_.emplace(p_W, v_W, p_W, yaw, bandwidth_);
   t0_ = t;
-  evasive_ = true;
 }
 
 bool MissionGuidance::Resume(double t, const Eigen::Vector3d& p_W, double yaw) {
   if (!evasive_) return false;
   first_ = suspended_target_;
   std::vector<Waypoint> rest(waypoints_.begin() + static_cast<long>(first_), waypoints_.end());
-  active_ = WaypointReference(p_W, yaw, rest, cruise_);
+  mission_ = WaypointReference(p_W, yaw, rest, cruise_);
+  evasive_.reset();
   t0_ = t;
-  evasive_ = false;
   return true;
 }
 

@@ -93,7 +93,9 @@ Decision Pipeline::Decide(const std::vector<cv::Mat1f>& disparities, const Frame
 
   t0 = std::chrono::steady_clock::now();
   const Eigen::Vector3d waypoint_G = out.X_WG.inverse() * in.waypoint_W;
-  out.avoid = avoid::DecideAvoid(out.temporal.probable_objects_G, waypoint_G, params_.avoid);
+  avoid::AvoidParams avoid_params = params_.avoid;
+  avoid_params.floor_z_G = params_.min_altitude_m - in.altitude_m;
+  out.avoid = avoid::DecideAvoid(out.temporal.probable_objects_G, waypoint_G, avoid_params);
   out.setpoint_W = out.X_WG * out.avoid.setpoint_G;
   times.avoid_ms = MsSince(t0);
   out.times = times;

@@ -28,6 +28,9 @@ struct SaaParams {
   grid::CcParams cc;                  // 26-connected, drop components of < n cells
   tracking::TemporalParams temporal;  // T = 0.01, L = 5
   avoid::AvoidParams avoid;           // s = 1.5 m, lattice D_grid / 2
+  // Avoid setpoints stay at least this high above the ground [m]: the vehicle's
+  // half-height plus the ground-drop margin, with room for tracking error.
+  double min_altitude_m = 1.0;
 };
 
 struct StereoImages {

@@ -31,33 +31,42 @@ namespace {
 struct RowJob {
   const CensusImage* left = nullptr;
   const CensusImage* right = nullptr;
-  int num_disparities = 0;  // D
-  int radius = 0;           // n_h / 2 [px]
-  int margin = 0;           // m = n_c/2 + n_h/2 [px]
-  int x_begin = 0;          // first column with aggregated costs
-  int x_end = 0;            // last column with aggregated costs
-  int x_out = 0;            // first column with a left winner, m + D - 1
-  bool lr = false;          // compute right winners
-  bool unique = false;      // run the uniqueness test
-  double unique_factor = 1;  // 1 + uniqueness_ratio
-  uint16_t* ring = nullptr;      // [n_h][W][D] raw costs
+  int num_disparities = 0;          // D
+  int radius = 0;                   // n_h / 2 [px]
+  int margin = 0;                   // m = n_c/2 + n_h/2 [px]
+  int x_begin = 0;                  // first column with aggregated costs
+  int x_end = 0;                    // last column with aggregated costs
+  int x_out = 0;                    // first column with a left winner, m + D - 1
+  bool lr = false;                  // compute right winners
+  bool unique = false;              // run the uniqueness test
+  double unique_factor = 1;         // 1 + uniqueness_ratio
+  uint16_t* ring = nullptr;         // [n_h][W][D] raw costs
   uint16_t* right_words = nullptr;  // SIMD scratch: [code word][column], one census row
   uint32_t* left_splat = nullptr;   // SIMD scratch: [code word][column], word in both halves
-  uint16_t* col_sums = nullptr;  // [W][D]
-  uint16_t* row_costs = nullptr;  // [W][D] aggregated costs of the row, lane j
+  uint16_t* col_sums = nullptr;     // [W][D]
+  uint16_t* row_costs = nullptr;    // [W][D] aggregated costs of the row, lane j
   int width = 0;
-  int ring_rows = 0;        // n_h
-  int first_row = 0;        // first census row added; slots hold no older row before it
+  int ring_rows = 0;  // n_h
+  int first_row = 0;  // first census row added; slots hold no older row before it
   int16_t* best_d = nullptr;
   uint16_t* best_cost = nullptr;
   uint16_t* cost_minus = nullptr;
   uint16_t* cost_plus = nullptr;
   uint8_t* unique_ok = nullptr;  // second-best (|d - best| > 1) > unique_factor * best
   int16_t* right_d = nullptr;
+  // Post-processing of the row (FinishRow*).
+  bool texture = false;                     // run the texture check
+  const int32_t* texture_prefix = nullptr;  // [W + 1] prefix sums of the texture column sums
+  int32_t texture_min_sum = 0;              // least texture sum over the window (integer ceiling)
+  bool lr_check = false;                    // run the left-right check
+  int lr_max_diff = 1;                      // [px]
+  SubpixelFit fit = SubpixelFit::kParabola;
+  float* out = nullptr;  // disparity row
 };
 
 uint16_t* RingSlot(const RowJob& job, int image_row) {
-  return job.ring + static_cast<size_t>(image_row % job.ring_rows) * job.width * job.num_disparities;
+  return job.ring +
+         static_cast<size_t>(image_row % job.ring_rows) * job.width * job.num_disparities;
 }
 
 // Bits set in a byte, in plain arithmetic so loops of it vectorise on any target.
@@ -88,7 +97,8 @@ void AddCostRowScalar(const RowJob& job, int yy) {
     for (int p = 0; p < planes; ++p) {
       const uint8_t l = lrow[p][c];
       const uint8_t* rr = rrow[p] + c - D + 1;  // lane j reads right column c - D + 1 + j
-      for (int j = 0; j < D; ++j) cost[j] = static_cast<uint8_t>(cost[j] + Popcount8(static_cast<uint8_t>(l ^ rr[j])));
+      for (int j = 0; j < D; ++j)
+        cost[j] = static_cast<uint8_t>(cost[j] + Popcount8(static_cast<uint8_t>(l ^ rr[j])));
     }
     for (int j = 0; j < D; ++j) {
       cs[j] = static_cast<uint16_t>(cs[j] + cost[j] - (has_old ? s[j] : 0));
@@ -106,7 +116,8 @@ void WinnersScalar(const RowJob& job) {
   for (int x = job.x_begin; x <= job.x_end; ++x) {
     if (x == job.x_begin) {
       for (int c = x - r; c <= x + r; ++c)
-        for (int j = 0; j < D; ++j) agg[j] = static_cast<uint16_t>(agg[j] + job.col_sums[c * D + j]);
+        for (int j = 0; j < D; ++j)
+          agg[j] = static_cast<uint16_t>(agg[j] + job.col_sums[c * D + j]);
     } else {
       for (int j = 0; j < D; ++j)
         agg[j] = static_cast<uint16_t>(agg[j] + job.col_sums[(x + r) * D + j] -
@@ -144,8 +155,42 @@ void WinnersScalar(const RowJob& job) {
   }
 }
 
+// Post-processing of one row: texture, uniqueness and left-right checks, then
+// the sub-pixel fit; writes columns [x_out, x_end]. Branch-free per pixel: the
+// accept decisions are data-dependent and would mispredict.
+void FinishRowScalar(const RowJob& job) {
+  const int r = job.radius;
+  for (int x = job.x_out; x <= job.x_end; ++x) {
+    const int d = job.best_d[x];
+    const int c = job.best_cost[x];
+    bool ok = true;
+    if (job.texture)
+      ok &= job.texture_prefix[x + r + 1] - job.texture_prefix[x - r] >= job.texture_min_sum;
+    if (job.unique) ok &= job.unique_ok[x] != 0;
+    if (job.lr_check) {
+      const int dr = job.right_d[x - d];
+      ok &= dr >= 0 && std::abs(d - dr) <= job.lr_max_diff;
+    }
+    const int cm = job.cost_minus[x];
+    const int cp = job.cost_plus[x];
+    float offset = 0;
+    // c is the lowest of the three (ties went to the lower d), so both
+    // denominators are > 0.
+    if (job.fit == SubpixelFit::kParabola)
+      offset = static_cast<float>(cm - cp) / static_cast<float>(2 * (cm - 2 * c + cp));
+    else if (job.fit == SubpixelFit::kEquiangular)
+      offset = static_cast<float>(cm - cp) / static_cast<float>(2 * (std::max(cm, cp) - c));
+    // No fit at the ends of the range (d = 0 or D - 1): a neighbour is missing.
+    if (cm == kInfeasibleCost || cp == kInfeasibleCost) offset = 0;
+    job.out[x] = ok ? static_cast<float>(d) + offset : kInvalidDisparity;
+  }
+}
+
 #if defined(__x86_64__)
 #define SAA_AVX512 __attribute__((target("avx512f,avx512bw,avx512vl,avx512bitalg,lzcnt")))
+
+// Lane indices 0 .. 15 of a 16 x int32 register.
+alignas(64) constexpr int32_t kIota32[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
 
 // 256-bit halves of v. The zero-masked forms avoid GCC 12's false
 // -Wmaybe-uninitialized in the plain cast/extract intrinsics.
@@ -191,10 +236,12 @@ SAA_AVX512 void AddCostRowAvx512(const RowJob& job, int yy) {
     __m512i acc[N];
     for (int g = 0; g < N; ++g) acc[g] = _mm512_setzero_si512();
     for (int q = 0; q < words; ++q) {
-      const __m512i l = _mm512_set1_epi32(static_cast<int>(job.left_splat[static_cast<size_t>(q) * ws + (c - c0)]));
+      const __m512i l = _mm512_set1_epi32(
+          static_cast<int>(job.left_splat[static_cast<size_t>(q) * ws + (c - c0)]));
       const uint16_t* rq = job.right_words + static_cast<size_t>(q) * ws + (c - c0);
       for (int g = 0; g < N; ++g)
-        acc[g] = _mm512_add_epi16(acc[g], _mm512_popcnt_epi16(_mm512_xor_si512(l, _mm512_loadu_si512(rq + 32 * g))));
+        acc[g] = _mm512_add_epi16(
+            acc[g], _mm512_popcnt_epi16(_mm512_xor_si512(l, _mm512_loadu_si512(rq + 32 * g))));
     }
     uint16_t* s = slot + static_cast<size_t>(c) * D;
     uint16_t* cs = job.col_sums + static_cast<size_t>(c) * D;
@@ -213,7 +260,8 @@ SAA_AVX512 inline uint16_t MinLane(const __m512i* v) {
   __m512i mn = v[0];
   for (int g = 1; g < N; ++g) mn = _mm512_min_epu16(mn, v[g]);
   const __m256i m256 = _mm256_min_epu16(Lo256(mn), Hi256(mn));
-  const __m128i m128 = _mm_min_epu16(_mm256_castsi256_si128(m256), _mm256_extracti128_si256(m256, 1));
+  const __m128i m128 =
+      _mm_min_epu16(_mm256_castsi256_si128(m256), _mm256_extracti128_si256(m256, 1));
   return static_cast<uint16_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(m128)) & 0xFFFF);
 }
 
@@ -272,7 +320,8 @@ SAA_AVX512 void WinnersAvx512(const RowJob& job) {
     } else {
       for (int g = 0; g < N; ++g) Am[g] = A[g];
     }
-    for (int g = 0; g < N; ++g) _mm512_storeu_si512(job.row_costs + static_cast<size_t>(x) * D + 32 * g, Am[g]);
+    for (int g = 0; g < N; ++g)
+      _mm512_storeu_si512(job.row_costs + static_cast<size_t>(x) * D + 32 * g, Am[g]);
     if (x >= job.x_out) {
       const uint16_t best = MinLane<N>(Am);
       const __m512i bvec = _mm512_set1_epi16(static_cast<short>(best));
@@ -304,8 +353,7 @@ SAA_AVX512 void WinnersAvx512(const RowJob& job) {
       }
       // Lane 0 (d = D - 1) of right pixel x - D + 1 has seen all its candidates.
       const int xr = x - D + 1;
-      if (xr >= m)
-        job.right_d[xr] = static_cast<int16_t>(_mm512_cvtsi512_si32(I[0]) & 0xFFFF);
+      if (xr >= m) job.right_d[xr] = static_cast<int16_t>(_mm512_cvtsi512_si32(I[0]) & 0xFFFF);
     }
   }
   // Second pass, from the stored costs: neighbours of the winner and the
@@ -313,7 +361,8 @@ SAA_AVX512 void WinnersAvx512(const RowJob& job) {
   // here, so the out-of-order core overlaps their long reduction chains.
   for (int x = job.x_out; x <= job.x_end; ++x) {
     __m512i Am[N];
-    for (int g = 0; g < N; ++g) Am[g] = _mm512_loadu_si512(job.row_costs + static_cast<size_t>(x) * D + 32 * g);
+    for (int g = 0; g < N; ++g)
+      Am[g] = _mm512_loadu_si512(job.row_costs + static_cast<size_t>(x) * D + 32 * g);
     const int jbest = D - 1 - job.best_d[x];
     job.cost_minus[x] = jbest + 1 < D ? LaneOf<N>(Am, jbest + 1) : kInfeasibleCost;
     job.cost_plus[x] = jbest >= 1 ? LaneOf<N>(Am, jbest - 1) : kInfeasibleCost;
@@ -322,13 +371,15 @@ SAA_AVX512 void WinnersAvx512(const RowJob& job) {
       // jbest+1 costs <= floor(f * best): a compare, no second reduction. The
       // cap keeps infeasible lanes out (none exist for x >= x_out).
       const double limit = std::floor(job.unique_factor * job.best_cost[x]);
-      const __m512i thr = _mm512_set1_epi16(static_cast<short>(std::min(limit, kInfeasibleCost - 1.0)));
+      const __m512i thr =
+          _mm512_set1_epi16(static_cast<short>(std::min(limit, kInfeasibleCost - 1.0)));
       // Lanes jbest-1 .. jbest+1 excluded: (j - (jbest - 1)) <= 2 unsigned.
       const __m512i base = _mm512_set1_epi16(static_cast<short>(jbest - 1));
       bool rival = false;
       for (int g = 0; g < N; ++g)
-        rival |= _mm512_mask_cmple_epu16_mask(
-                     _mm512_cmpgt_epu16_mask(_mm512_sub_epi16(jvec[g], base), two), Am[g], thr) != 0;
+        rival |=
+            _mm512_mask_cmple_epu16_mask(
+                _mm512_cmpgt_epu16_mask(_mm512_sub_epi16(jvec[g], base), two), Am[g], thr) != 0;
       job.unique_ok[x] = !rival;
     }
   }
@@ -342,32 +393,104 @@ SAA_AVX512 void WinnersAvx512(const RowJob& job) {
   }
 }
 
+// AVX-512 FinishRowScalar, 16 pixels at a time with the same integer and
+// float operations, so the results are bit-identical.
+SAA_AVX512 void FinishRowAvx512(const RowJob& job) {
+  const int r = job.radius;
+  // All lanes: the zero-masked intrinsics avoid GCC 12's false -Wmaybe-uninitialized.
+  constexpr __mmask16 kAll = 0xFFFF;
+  const __m512i none = _mm512_set1_epi32(kInfeasibleCost);
+  const __m512 invalid = _mm512_set1_ps(kInvalidDisparity);
+  for (int x = job.x_out; x <= job.x_end; x += 16) {
+    const __mmask16 lanes =
+        static_cast<__mmask16>(job.x_end - x >= 15 ? 0xFFFF : (1u << (job.x_end - x + 1)) - 1);
+    const __m512i d =
+        _mm512_maskz_cvtepi16_epi32(kAll, _mm256_maskz_loadu_epi16(lanes, job.best_d + x));
+    const __m512i c =
+        _mm512_maskz_cvtepu16_epi32(kAll, _mm256_maskz_loadu_epi16(lanes, job.best_cost + x));
+    const __m512i cm =
+        _mm512_maskz_cvtepu16_epi32(kAll, _mm256_maskz_loadu_epi16(lanes, job.cost_minus + x));
+    const __m512i cp =
+        _mm512_maskz_cvtepu16_epi32(kAll, _mm256_maskz_loadu_epi16(lanes, job.cost_plus + x));
+    __mmask16 ok = lanes;
+    if (job.texture) {
+      const __m512i sum =
+          _mm512_sub_epi32(_mm512_maskz_loadu_epi32(lanes, job.texture_prefix + x + r + 1),
+                           _mm512_maskz_loadu_epi32(lanes, job.texture_prefix + x - r));
+      ok &= _mm512_cmpge_epi32_mask(sum, _mm512_set1_epi32(job.texture_min_sum));
+    }
+    if (job.unique)
+      ok &= _mm512_test_epi32_mask(
+          _mm512_maskz_cvtepu8_epi32(kAll, _mm_maskz_loadu_epi8(lanes, job.unique_ok + x)),
+          _mm512_set1_epi32(0xFF));
+    if (job.lr_check) {
+      // right_d[x - d], read as 32 bits at 2-byte steps and sign-extended.
+      const __m512i at =
+          _mm512_sub_epi32(_mm512_add_epi32(_mm512_set1_epi32(x), _mm512_load_si512(kIota32)), d);
+      __m512i dr = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), lanes, at, job.right_d, 2);
+      dr = _mm512_maskz_srai_epi32(kAll, _mm512_maskz_slli_epi32(kAll, dr, 16), 16);
+      ok &= _mm512_cmpge_epi32_mask(dr, _mm512_setzero_si512());
+      ok &= _mm512_cmple_epi32_mask(_mm512_maskz_abs_epi32(kAll, _mm512_sub_epi32(d, dr)),
+                                    _mm512_set1_epi32(job.lr_max_diff));
+    }
+    __m512 offset = _mm512_setzero_ps();
+    if (job.fit == SubpixelFit::kParabola) {
+      const __m512i den = _mm512_maskz_slli_epi32(
+          kAll, _mm512_add_epi32(_mm512_sub_epi32(cm, _mm512_maskz_slli_epi32(kAll, c, 1)), cp), 1);
+      offset = _mm512_div_ps(_mm512_maskz_cvtepi32_ps(kAll, _mm512_sub_epi32(cm, cp)),
+                             _mm512_maskz_cvtepi32_ps(kAll, den));
+    } else if (job.fit == SubpixelFit::kEquiangular) {
+      const __m512i den = _mm512_maskz_slli_epi32(
+          kAll, _mm512_sub_epi32(_mm512_maskz_max_epi32(kAll, cm, cp), c), 1);
+      offset = _mm512_div_ps(_mm512_maskz_cvtepi32_ps(kAll, _mm512_sub_epi32(cm, cp)),
+                             _mm512_maskz_cvtepi32_ps(kAll, den));
+    }
+    const __mmask16 edge = _mm512_cmpeq_epi32_mask(cm, none) | _mm512_cmpeq_epi32_mask(cp, none);
+    offset = _mm512_mask_mov_ps(offset, edge, _mm512_setzero_ps());
+    const __m512 value =
+        _mm512_mask_mov_ps(invalid, ok, _mm512_add_ps(_mm512_maskz_cvtepi32_ps(kAll, d), offset));
+    _mm512_mask_storeu_ps(job.out + x, lanes, value);
+  }
+}
+
 // Census windows 3, 5, 7, 9 have codes of 1, 2, 3, 5 words.
 template <int K>
 void AddCostRowSimdK(const RowJob& job, int yy) {
   switch ((job.left->num_planes + 1) / 2) {
-    case 1: return AddCostRowAvx512<K, 1>(job, yy);
-    case 2: return AddCostRowAvx512<K, 2>(job, yy);
-    case 3: return AddCostRowAvx512<K, 3>(job, yy);
-    default: return AddCostRowAvx512<K, 5>(job, yy);
+    case 1:
+      return AddCostRowAvx512<K, 1>(job, yy);
+    case 2:
+      return AddCostRowAvx512<K, 2>(job, yy);
+    case 3:
+      return AddCostRowAvx512<K, 3>(job, yy);
+    default:
+      return AddCostRowAvx512<K, 5>(job, yy);
   }
 }
 
 void AddCostRowSimd(const RowJob& job, int yy) {
   switch (job.num_disparities / 64) {
-    case 1: return AddCostRowSimdK<1>(job, yy);
-    case 2: return AddCostRowSimdK<2>(job, yy);
-    case 3: return AddCostRowSimdK<3>(job, yy);
-    default: return AddCostRowSimdK<4>(job, yy);
+    case 1:
+      return AddCostRowSimdK<1>(job, yy);
+    case 2:
+      return AddCostRowSimdK<2>(job, yy);
+    case 3:
+      return AddCostRowSimdK<3>(job, yy);
+    default:
+      return AddCostRowSimdK<4>(job, yy);
   }
 }
 
 void WinnersSimd(const RowJob& job) {
   switch (job.num_disparities / 64) {
-    case 1: return WinnersAvx512<1>(job);
-    case 2: return WinnersAvx512<2>(job);
-    case 3: return WinnersAvx512<3>(job);
-    default: return WinnersAvx512<4>(job);
+    case 1:
+      return WinnersAvx512<1>(job);
+    case 2:
+      return WinnersAvx512<2>(job);
+    case 3:
+      return WinnersAvx512<3>(job);
+    default:
+      return WinnersAvx512<4>(job);
   }
 }
 #endif
@@ -401,9 +524,12 @@ CensusMatcher::CensusMatcher(const MatcherParams& params) : params_(params) {
         "MatcherParams.aggregation_window too large: costs would overflow 15 bits");
   if (p.num_disparities < 64 || p.num_disparities > 256 || p.num_disparities % 64 != 0)
     throw std::invalid_argument("MatcherParams.num_disparities must be 64, 128, 192 or 256");
-  if (p.lr_max_diff_px < 0) throw std::invalid_argument("MatcherParams.lr_max_diff_px must be >= 0");
-  if (!(p.texture_min_grad >= 0)) throw std::invalid_argument("MatcherParams.texture_min_grad must be >= 0");
-  if (!(p.uniqueness_ratio >= 0)) throw std::invalid_argument("MatcherParams.uniqueness_ratio must be >= 0");
+  if (p.lr_max_diff_px < 0)
+    throw std::invalid_argument("MatcherParams.lr_max_diff_px must be >= 0");
+  if (!(p.texture_min_grad >= 0))
+    throw std::invalid_argument("MatcherParams.texture_min_grad must be >= 0");
+  if (!(p.uniqueness_ratio >= 0))
+    throw std::invalid_argument("MatcherParams.uniqueness_ratio must be >= 0");
   simd_ = p.allow_simd && CensusSimdAvailable();
 }
 
@@ -462,6 +588,7 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
   col_sums_.assign(wd, 0);
   row_costs_.resize(wd);
   texture_cols_.assign(W, 0);
+  texture_prefix_.resize(W + 1);
   best_d_.resize(W);
   best_cost_.resize(W);
   cost_minus_.resize(W);
@@ -483,6 +610,11 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
   job.x_end = W - 1 - m;
   job.unique = p.uniqueness_check;
   job.unique_factor = 1.0 + p.uniqueness_ratio;
+  job.texture = p.texture_check;
+  job.texture_prefix = texture_prefix_.data();
+  job.lr_check = p.lr_check;
+  job.lr_max_diff = p.lr_max_diff_px;
+  job.fit = p.subpixel;
   job.ring = cost_ring_.data();
   job.right_words = right_words_.data();
   job.left_splat = left_splat_.data();
@@ -499,9 +631,11 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
 #if defined(__x86_64__)
   auto add_row = simd_ ? AddCostRowSimd : AddCostRowScalar;
   auto winners = simd_ ? WinnersSimd : WinnersScalar;
+  auto finish = simd_ ? FinishRowAvx512 : FinishRowScalar;
 #else
   auto add_row = AddCostRowScalar;
   auto winners = WinnersScalar;
+  auto finish = FinishRowScalar;
 #endif
 
   if (disparity != nullptr) {
@@ -517,7 +651,9 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
     const uint8_t* row = left.ptr<uint8_t>(yy);
     for (int x = 1; x + 1 < W; ++x) texture_cols_[x] += sign * std::abs(row[x + 1] - row[x - 1]);
   };
-  const double texture_min_sum = p.texture_min_grad * n_h * n_h;  // over the window
+  // An integer sum s satisfies s >= t exactly when s >= ceil(t).
+  job.texture_min_sum =
+      static_cast<int32_t>(std::min(std::ceil(p.texture_min_grad * n_h * n_h), 2e9));
 
   const int y_first = m;
   const int y_last = H - 1 - m;
@@ -540,48 +676,12 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
       if (y > y_first) add_texture_row(y - r - 1, -1);
     }
     if (disparity == nullptr) continue;
-    float* out = disparity->ptr<float>(y);
-    int texture_sum = 0;  // over columns x - r .. x + r of texture_cols_
-    if (p.texture_check)
-      for (int c = job.x_out - r; c <= job.x_out + r; ++c) texture_sum += texture_cols_[c];
-    // Branch-free per pixel: the accept decisions are data-dependent and would
-    // mispredict. Locals, so the compiler need not reload members after stores.
-    const int16_t* best_d = best_d_.data();
-    const uint16_t* best_cost = best_cost_.data();
-    const uint8_t* unique_ok = unique_ok_.data();
-    const uint16_t* cost_minus = cost_minus_.data();
-    const uint16_t* cost_plus = cost_plus_.data();
-    const int16_t* right_d = right_d_.data();
-    const int32_t* texture_cols = texture_cols_.data();
-    const bool texture_check = p.texture_check;
-    const bool uniqueness_check = p.uniqueness_check;
-    const bool lr_check = p.lr_check;
-    const int lr_max_diff = p.lr_max_diff_px;
-    const SubpixelFit fit = p.subpixel;
-    for (int x = job.x_out; x <= job.x_end; ++x) {
-      if (texture_check && x > job.x_out) texture_sum += texture_cols[x + r] - texture_cols[x - r - 1];
-      const int d = best_d[x];
-      const int c = best_cost[x];
-      bool ok = true;
-      if (texture_check) ok &= texture_sum >= texture_min_sum;
-      if (uniqueness_check) ok &= unique_ok[x] != 0;
-      if (lr_check) {
-        const int dr = right_d[x - d];
-        ok &= dr >= 0 && std::abs(d - dr) <= lr_max_diff;
-      }
-      const int cm = cost_minus[x];
-      const int cp = cost_plus[x];
-      float offset = 0;
-      // c is the lowest of the three (ties went to the lower d), so both
-      // denominators are > 0.
-      if (fit == SubpixelFit::kParabola)
-        offset = static_cast<float>(cm - cp) / static_cast<float>(2 * (cm - 2 * c + cp));
-      else if (fit == SubpixelFit::kEquiangular)
-        offset = static_cast<float>(cm - cp) / static_cast<float>(2 * (std::max(cm, cp) - c));
-      // No fit at the ends of the range (d = 0 or D - 1): a neighbour is missing.
-      if (cm == kInfeasibleCost || cp == kInfeasibleCost) offset = 0;
-      out[x] = ok ? static_cast<float>(d) + offset : kInvalidDisparity;
+    if (p.texture_check) {
+      texture_prefix_[0] = 0;
+      for (int x = 0; x < W; ++x) texture_prefix_[x + 1] = texture_prefix_[x] + texture_cols_[x];
     }
+    job.out = disparity->ptr<float>(y);
+    finish(job);
   }
   times_.match_ms = MsSince(t1);
 }

@@ -7,6 +7,9 @@
 // kInvalidDisparity marks rejected pixels and the borders where the windows or
 // the disparity range do not fit: x < m + D - 1, x > W - 1 - m, y < m or
 // y > H - 1 - m, with margin m = n_c/2 + n_h/2.
+//
+// Kernels: AVX-512 (BW, VL, BITALG), chosen at run time when the CPU has them,
+// else a portable scalar path; both give bit-identical disparities (tested).
 #pragma once
 
 #include <cstdint>
@@ -29,19 +32,20 @@ enum class SubpixelFit {
 };
 
 struct MatcherParams {
-  int census_window = 9;         // n_c, odd in [3, 9]: the paper's 9x9 gives 80 bits
-  int aggregation_window = 11;   // n_h, odd: the paper's 11x11 Hamming window
-  int num_disparities = 64;      // D, searched d in [0, D); multiple of 64 up to 256 (SIMD lanes)
-  bool lr_check = true;          // reject where left and right winners disagree (occlusions)
-  int lr_max_diff_px = 1;        // |d_L(x) - d_R(x - d_L)| allowed, integer winners [px]
-  bool texture_check = true;     // reject windows too flat to match
-  double texture_min_grad = 2.0;  // min mean |I(x+1) - I(x-1)| over the n_h window [grey
-                                  // levels]; a flat rendered surface has 0, sensor noise ~1-3
-  bool uniqueness_check = true;  // reject ambiguous minima (repetitive texture)
-  double uniqueness_ratio = 0.03;  // valid only if second-best > (1 + ratio) * best, the
-                                   // best's neighbours d+-1 excluded; 3% keeps smooth slopes
+  int census_window = 9;           // n_c, odd in [3, 9]: the paper's 9x9 gives 80 bits
+  int aggregation_window = 11;     // n_h, odd: the paper's 11x11 Hamming window
+  int num_disparities = 64;        // D, searched d in [0, D); multiple of 64 up to 256 (SIMD lanes)
+  bool lr_check = true;            // reject where left and right winners disagree (occlusions)
+  int lr_max_diff_px = 1;          // |d_L(x) - d_R(x - d_L)| allowed, integer winners [px]
+  bool texture_check = true;       // reject windows too flat to match
+  double texture_min_grad = 2.0;   // min mean |I(x+1) - I(x-1)| over the n_h window [grey
+                                   // levels]: rendered flat surfaces give 0, weak texture ~5
+  bool uniqueness_check = true;    // reject ambiguous minima (repetitive texture)
+  double uniqueness_ratio = 0.10;  // valid only if second-best > (1 + ratio) * best, the
+                                   // best's neighbours d+-1 excluded; on the benchmark scene
+                                   // 10% cuts bad1 from 1.6% to 1.0% for 0.8% of density
   SubpixelFit subpixel = SubpixelFit::kParabola;  // the spec's sub-pixel step
-  bool allow_simd = true;        // AVX-512 kernels when the CPU has them; false = scalar path
+  bool allow_simd = true;  // AVX-512 kernels when the CPU has them; false = scalar path
 };
 
 // Wall-clock time of the stages of the last Compute call [ms] (steady_clock).
@@ -89,22 +93,23 @@ class CensusMatcher {
            cv::Mat* debug_costs);
 
   MatcherParams params_;
-  bool simd_ = false;            // kernels in use
+  bool simd_ = false;  // kernels in use
   StageTimes times_;
   CensusImage census_left_;
   CensusImage census_right_;
-  std::vector<uint16_t> cost_ring_;   // [n_h][W][D] raw Hamming costs of the last n_h rows
-  std::vector<uint16_t> right_words_;  // SIMD: right codes of one row as 16-bit words
-  std::vector<uint32_t> left_splat_;   // SIMD: left code words of one row, splatted
-  std::vector<uint16_t> col_sums_;    // [W][D] costs summed over the n_h rows around y
-  std::vector<uint16_t> row_costs_;   // [W][D] aggregated costs of one row (scalar path)
-  std::vector<int32_t> texture_cols_;  // [W] |I(x+1) - I(x-1)| summed over n_h rows
+  std::vector<uint16_t> cost_ring_;      // [n_h][W][D] raw Hamming costs of the last n_h rows
+  std::vector<uint16_t> right_words_;    // SIMD: right codes of one row as 16-bit words
+  std::vector<uint32_t> left_splat_;     // SIMD: left code words of one row, splatted
+  std::vector<uint16_t> col_sums_;       // [W][D] costs summed over the n_h rows around y
+  std::vector<uint16_t> row_costs_;      // [W][D] aggregated costs of one row
+  std::vector<int32_t> texture_cols_;    // [W] |I(x+1) - I(x-1)| summed over n_h rows
+  std::vector<int32_t> texture_prefix_;  // [W + 1] prefix sums of texture_cols_
   // Per-row winner-take-all results, indexed by x.
   std::vector<int16_t> best_d_;       // winning integer disparity of left pixel x
   std::vector<uint16_t> best_cost_;   // its cost
   std::vector<uint16_t> cost_minus_;  // cost at best - 1 (kInfeasibleCost if none)
   std::vector<uint16_t> cost_plus_;   // cost at best + 1 (kInfeasibleCost if none)
-  std::vector<uint8_t> unique_ok_;     // passed the uniqueness test
+  std::vector<uint8_t> unique_ok_;    // passed the uniqueness test
   std::vector<int16_t> right_d_;      // winning disparity of right pixel x (-1 if none)
 };
 

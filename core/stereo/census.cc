@@ -42,7 +42,7 @@ void CensusRowScalar(const cv::Mat& img, int y, int r, int x_begin, int x_end, C
 
 #if defined(__x86_64__)
 // 64 pixels at a time: one unsigned byte compare per neighbour gives a 64-bit
-// mask; b = 2b + bit builds each plane byte, highest neighbour first.
+// mask, and a masked add of the neighbour's bit value sets its bit in the byte.
 __attribute__((target("avx512f,avx512bw"))) void CensusRowAvx512(const cv::Mat& img, int y, int r,
                                                                  int x_begin, int x_end,
                                                                  CensusImage& out) {
@@ -56,7 +56,8 @@ __attribute__((target("avx512f,avx512bw"))) void CensusRowAvx512(const cv::Mat& 
       for (int dx = -r; dx <= r; ++dx)
         if (dy != 0 || dx != 0) neighbour[k++] = img.ptr<uint8_t>(y + dy) + dx;
   }
-  const __m512i one = _mm512_set1_epi8(1);
+  __m512i bit_value[8];  // 1 << i in every byte
+  for (int i = 0; i < 8; ++i) bit_value[i] = _mm512_set1_epi8(static_cast<char>(1 << i));
   for (int x0 = x_begin;; x0 += 64) {
     // The last block is moved left to end at x_end; recomputing pixels is harmless.
     if (x0 + 63 > x_end) x0 = x_end - 63;
@@ -64,10 +65,10 @@ __attribute__((target("avx512f,avx512bw"))) void CensusRowAvx512(const cv::Mat& 
     for (int p = 0; p * 8 < bits; ++p) {
       const int k_last = std::min(bits, 8 * p + 8) - 1;
       __m512i b = _mm512_setzero_si512();
-      for (int k = k_last; k >= 8 * p; --k) {
-        const __mmask64 darker = _mm512_cmplt_epu8_mask(_mm512_loadu_si512(neighbour[k] + x0), centre);
-        b = _mm512_add_epi8(b, b);
-        b = _mm512_mask_add_epi8(b, darker, b, one);
+      for (int k = 8 * p; k <= k_last; ++k) {
+        const __mmask64 darker =
+            _mm512_cmplt_epu8_mask(_mm512_loadu_si512(neighbour[k] + x0), centre);
+        b = _mm512_mask_add_epi8(b, darker, b, bit_value[k - 8 * p]);
       }
       _mm512_storeu_si512(out.Row(p, y) + x0, b);
     }
@@ -91,8 +92,9 @@ void CensusTransform(const cv::Mat& image, int window, CensusImage& out, int pad
                      bool allow_simd) {
   if (image.empty()) throw std::invalid_argument("CensusTransform: empty image");
   if (image.type() != CV_8UC1)
-    throw std::invalid_argument("CensusTransform: expected an 8-bit grey image (CV_8UC1), got type " +
-                                std::to_string(image.type()));
+    throw std::invalid_argument(
+        "CensusTransform: expected an 8-bit grey image (CV_8UC1), got type " +
+        std::to_string(image.type()));
   if (window < 3 || window > 9 || window % 2 == 0)
     throw std::invalid_argument("CensusTransform: window must be odd in [3, 9], got " +
                                 std::to_string(window));

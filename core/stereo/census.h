@@ -19,12 +19,12 @@ namespace saa::stereo {
 // many pixels' byte k at once: plane k / 8 holds bits 8(k/8) .. 8(k/8)+7, with
 // neighbour k at bit k % 8. Pixels whose window leaves the image have code 0.
 struct CensusImage {
-  int width = 0;             // image width [px]
-  int height = 0;            // image height [px]
-  int window = 0;            // n_c, odd
-  int num_planes = 0;        // ceil((n_c^2 - 1) / 8) bytes per code
-  int pad_left = 0;          // zero bytes stored left of column 0 in every plane row
-  int stride = 0;            // bytes from one plane row to the next
+  int width = 0;              // image width [px]
+  int height = 0;             // image height [px]
+  int window = 0;             // n_c, odd
+  int num_planes = 0;         // ceil((n_c^2 - 1) / 8) bytes per code
+  int pad_left = 0;           // zero bytes stored left of column 0 in every plane row
+  int stride = 0;             // bytes from one plane row to the next
   std::vector<uint8_t> data;  // [plane][row][pad_left + x], zero-padded
 
   // Plane `plane`, row `y`, pointing at column 0 (column -pad_left is valid).

@@ -32,7 +32,7 @@ int AppendPoints(const cv::Mat1f& disparity, const geometry::PinholeCamera& came
     for (int x = 0; x < disparity.cols; ++x) {
       const float d = row[x];
       if (!IsValidDisparity(d) || d <= 0) continue;
-      const double z = fb / d;                       // equation 1
+      const double z = fb / d;                              // equation 1
       const double px = (x - camera.cx) * z / camera.f_px;  // equation 2
       const double py = (y - camera.cy) * z / camera.f_px;
       const Eigen::Vector3d p_C(px, py, z);

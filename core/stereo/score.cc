@@ -16,7 +16,8 @@ bool ValidGroundTruth(float d) { return std::isfinite(d) && d > 0.0f; }
 DisparityScore ScoreDisparity(const cv::Mat1f& estimate, const cv::Mat1b& valid,
                               const cv::Mat1f& gt, const ScoreParams& params) {
   if (estimate.size() != gt.size() || valid.size() != gt.size())
-    throw std::invalid_argument("ScoreDisparity: estimate, validity and ground truth differ in size");
+    throw std::invalid_argument(
+        "ScoreDisparity: estimate, validity and ground truth differ in size");
   DisparityScore s;
   int bad1 = 0, bad2 = 0, dense = 0;
   double abs_sum = 0;

@@ -6,8 +6,8 @@
 // truth (core/stereo/score.h).
 //
 // stereo/census_bm also reports ratio_vs_bm: its median wall time per pair over
-// StereoBM's, both measured in the same loop (and ratio_vs_bm_cpu, the same in
-// thread CPU time, steadier when other jobs share the cores).
+// StereoBM's, measured alternately in the same run (and ratio_vs_bm_cpu, the
+// same in thread CPU time, steadier when other jobs share the cores).
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -34,10 +34,10 @@ const StereoPair& Scene() {
     s.noise_sigma = 2.0;  // grey levels: a rendered image plus mild sensor noise
     s.seed = 2026;
     return saa::stereo::testing::RenderScene(
-        s, {Layer{8.0},                                   // far background, everywhere
-            Layer{19.5, 40, 30, 140, 130},                // plane at mid range
-            Layer{33.25, 170, 60, 290, 200},              // nearer plane
-            Layer{50.7, 100, 150, 180, 230, true}});      // nearest plane, low in view
+        s, {Layer{8.0},                               // far background, everywhere
+            Layer{19.5, 40, 30, 140, 130},            // plane at mid range
+            Layer{33.25, 170, 60, 290, 200},          // nearer plane
+            Layer{50.7, 100, 150, 180, 230, true}});  // nearest plane, low in view
   }();
   return pair;
 }
@@ -77,38 +77,43 @@ void SetScores(benchmark::State& state, const cv::Mat1f& disparity, double ms_pe
   state.counters["ms_per_pair"] = ms_per_pair;
 }
 
-// StereoBM runs right after each of our pairs, with the benchmark's timer paused, so both medians see the same machine
-// load (the machine is shared) and ratio_vs_bm compares like with like.
+// The timed loop runs our matcher alone. For ratio_vs_bm, an untimed second
+// phase then alternates one of our pairs with one StereoBM pair, as many times
+// as the loop ran, so both medians see the same load on the shared machine.
 void CensusBm(benchmark::State& state) {
   cv::setNumThreads(1);
   saa::stereo::CensusMatcher matcher;
-  auto bm = MakeBm();
   cv::Mat1f disparity;
-  cv::Mat bm_disparity;
-  std::vector<double> t, t_bm, cpu, cpu_bm, census, match;
+  std::vector<double> t, census, match;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = ThreadCpuMs();
     matcher.Compute(Scene().left, Scene().right, disparity);
-    cpu.push_back(ThreadCpuMs() - c0);
     t.push_back(MsSince(t0));
     census.push_back(matcher.last_times().census_ms);
     match.push_back(matcher.last_times().match_ms);
     benchmark::DoNotOptimize(disparity.data);
-    state.PauseTiming();
-    const auto t1 = std::chrono::steady_clock::now();
-    const double c1 = ThreadCpuMs();
+  }
+  auto bm = MakeBm();
+  cv::Mat bm_disparity;
+  std::vector<double> ours, theirs, ours_cpu, theirs_cpu;
+  for (size_t i = 0; i < t.size(); ++i) {
+    auto t0 = std::chrono::steady_clock::now();
+    double c0 = ThreadCpuMs();
+    matcher.Compute(Scene().left, Scene().right, disparity);
+    ours_cpu.push_back(ThreadCpuMs() - c0);
+    ours.push_back(MsSince(t0));
+    t0 = std::chrono::steady_clock::now();
+    c0 = ThreadCpuMs();
     bm->compute(Scene().left, Scene().right, bm_disparity);
-    cpu_bm.push_back(ThreadCpuMs() - c1);
-    t_bm.push_back(MsSince(t1));
-    state.ResumeTiming();
+    theirs_cpu.push_back(ThreadCpuMs() - c0);
+    theirs.push_back(MsSince(t0));
   }
   SetScores(state, disparity, Median(t));
   state.counters["census_ms"] = Median(census);
   state.counters["match_ms"] = Median(match);
-  state.counters["bm_ms"] = Median(t_bm);
-  state.counters["ratio_vs_bm"] = Median(t) / Median(t_bm);           // wall time
-  state.counters["ratio_vs_bm_cpu"] = Median(cpu) / Median(cpu_bm);  // thread CPU time
+  state.counters["bm_ms"] = Median(theirs);
+  state.counters["ratio_vs_bm"] = Median(ours) / Median(theirs);              // wall time
+  state.counters["ratio_vs_bm_cpu"] = Median(ours_cpu) / Median(theirs_cpu);  // thread CPU time
   state.SetLabel(std::string(matcher.kernel_name()));
 }
 

@@ -3,10 +3,13 @@
 // for which geoms count.
 #include "sim/ground_truth.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -28,10 +31,11 @@ constexpr double kClosedFormTol = 1e-12;
 // Box-box goes through libccd's GJK, which on polytopes ends on an exact simplex
 // (observed < 1e-14 m); the margin covers other vertex orderings.
 constexpr double kGjkPolytopeTol = 1e-9;
-// Sphere-ellipsoid goes through GJK too, which converges slowly on smooth shapes and
-// stops once an iteration gains < 1e-7 m (observed error up to 6e-7 m): 5e-6 m,
-// still far below what metrics resolve (cm).
-constexpr double kGjkSmoothTol = 5e-6;
+// Sphere-ellipsoid goes through GJK too, which converges slowly on smooth shapes;
+// its stopping rule bounds the last iteration's gain, not the error (observed up
+// to 7e-7 m over 20 clutter seeds of the pruning test): 1e-5 m, far below what
+// metrics resolve (cm).
+constexpr double kGjkSmoothTol = 1e-5;
 // MuJoCo stores mesh vertices as float: about 6e-8 relative error on O(1) m coordinates.
 constexpr double kMeshTol = 1e-6;
 constexpr double kR = 0.1;  // vehicle sphere radius [m]
@@ -93,7 +97,9 @@ double EllipsoidDist(const Eigen::Vector3d& q, const Eigen::Vector3d& a) {
   return (q - x_of(lo)).norm();
 }
 
-// Probe points around an obstacle at p_WO: faces, edges, corners and an oblique ray.
+// Probe points at distance `reach` from an obstacle at p_WO, along six world
+// directions (axes, diagonals, an oblique ray) that meet the rotated shapes' faces,
+// edges and curved parts.
 std::vector<Eigen::Vector3d> Probes(const Eigen::Vector3d& p_WO, double reach) {
   std::vector<Eigen::Vector3d> out;
   for (const Eigen::Vector3d& dir :
@@ -117,8 +123,8 @@ void ExpectSphereClearance(const std::string& obstacle_xml, const Eigen::Vector3
     const Clearance c = f.gt.Compute(f.d.get());
     EXPECT_NEAR(c.obstacle_m, expected, tol) << "vehicle at " << p.transpose();
     EXPECT_EQ(c.nearest_geom, f.Geom("obs"));
-    // Closest points: on the vehicle sphere, on the obstacle's surface, as far
-    // apart as the clearance (so the obstacle's is nearest to the centre).
+    // Closest points: on the vehicle sphere, on the obstacle's surface at the
+    // distance of the nearest surface point from the centre, and as far apart as the clearance.
     EXPECT_NEAR((c.p_vehicle_W - p).norm(), kR, 10 * tol);
     EXPECT_NEAR(analytic(Eigen::Vector3d(R_WO.transpose() * (c.p_obstacle_W - p_WO))), 0, 10 * tol);
     EXPECT_NEAR((c.p_obstacle_W - p).norm(), kR + expected, 10 * tol);
@@ -195,7 +201,7 @@ TEST(GroundTruth, TiltedBoxVehicleGroundClearance) {
         << deg << " deg";
     EXPECT_EQ(c.ground_geom, f.Geom("ground"));
   }
-  f.Place({0, 0, -0.02});  // 3 cm into the ground: negative, the depth
+  f.Place({0, 0, -0.02});  // the bottom face 7 cm into the ground: negative, the depth
   EXPECT_NEAR(f.gt.Compute(f.d.get()).ground_m, -0.07, kClosedFormTol);
 }
 
@@ -441,16 +447,17 @@ TEST(GroundTruth, PointDistanceToRoundShapes) {
 // vertices to the mesh's centre of mass and the geom there. The cuboid spans
 // [2, 3] x [0, 1] x [0, 2] in the asset; (2.5, 0.5, 1) is an interior vertex.
 TEST(GroundTruth, MeshObstacleAndVehicle) {
-  const std::string cuboid =
+  const std::string meshes =
       R"(<mesh name="cuboid" vertex="2 0 0  3 0 0  2 1 0  3 1 0  2 0 2  3 0 2  2 1 2  3 1 2  2.5 0.5 1"/>
-                                <mesh name="tetra" vertex="0 0 0  0.2 0 0  0 0.2 0  0 0 0.2"/>)";
+         <mesh name="tetra" vertex="0 0 0  0.2 0 0  0 0.2 0  0 0 0.2"/>)";
   Fixture f(World(R"(<geom type="plane" size="5 5 1"/>
                      <body pos="0 0 1" axisangle="0 0 1 90"><geom name="obs" type="mesh" mesh="cuboid"/></body>
                      <geom name="decoy" type="sphere" size="0.2" pos="-0.4 0.4 2.1"/>)",
-                  R"(<geom type="mesh" mesh="tetra"/>)", cuboid));
+                  R"(<geom type="mesh" mesh="tetra"/>)", meshes));
   // The body turns the cuboid by 90 deg about z: it spans [-1, 0] x [2, 3] x [1, 3] in the world.
-  // The decoy sphere is farther (0.9 m) but has the nearer centre, which checks the mesh's bounds.
-  f.Place({-0.5, 1.5, 2.0});  // tetra vertices (0.2, 0, 0) ... lie below y = 2 by at least 0.3
+  // The decoy is farther (0.9 m) than the cuboid's surface (0.3 m) but nearer than its
+  // centre (0.95 m), so a bound that ignored a mesh's extent would prune the cuboid.
+  f.Place({-0.5, 1.5, 2.0});  // the tetra spans [-0.5, -0.3] x [1.5, 1.7] x [2, 2.2]
   Clearance c = f.gt.Compute(f.d.get());
   EXPECT_NEAR(c.obstacle_m, 2 - (1.5 + 0.2), kMeshTol);
   EXPECT_EQ(c.nearest_geom, f.Geom("obs"));
@@ -495,6 +502,10 @@ TEST(GroundTruth, RejectsBadInput) {
   const ModelPtr m = LoadModel(World("", R"(<body name="child"><geom type="sphere" size="0.1"/></body>)"));
   EXPECT_THROW(GroundTruth(m.get(), mj_name2id(m.get(), mjOBJ_BODY, "child")), InputError);
   EXPECT_THROW(GroundTruth(m.get(), 0), InputError);
+  // MuJoCo allows planes only in static bodies, so only a jointless vehicle can have one.
+  const ModelPtr welded = LoadModel(R"(<mujoco><worldbody><body name="vehicle">
+      <geom type="sphere" size="0.1"/><geom name="deck" type="plane" size="1 1 1"/></body></worldbody></mujoco>)");
+  EXPECT_THROW(GroundTruth(welded.get(), mj_name2id(welded.get(), mjOBJ_BODY, "vehicle")), InputError);
 }
 
 }  // namespace

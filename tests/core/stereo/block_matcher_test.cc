@@ -46,17 +46,17 @@ StereoPair RandomDotPair(int w, int h, int d, uint32_t seed) {
 int Margin(const MatcherParams& p) { return p.census_window / 2 + p.aggregation_window / 2; }
 
 // Mean |estimate - truth| and share of valid pixels over the interior: the
-// matcher's own valid region shrunk by `inset` px on every side.
+// region where the matcher's windows and disparity range fit.
 struct Interior {
   double mae_px = 0;
   double valid_frac = 0;
 };
-Interior Evaluate(const cv::Mat1f& disp, const cv::Mat1f& gt, const MatcherParams& p, int inset) {
+Interior Evaluate(const cv::Mat1f& disp, const cv::Mat1f& gt, const MatcherParams& p) {
   const int m = Margin(p);
   double sum = 0;
   int valid = 0, total = 0;
-  for (int y = m + inset; y < disp.rows - m - inset; ++y)
-    for (int x = m + p.num_disparities - 1 + inset; x < disp.cols - m - inset; ++x) {
+  for (int y = m; y < disp.rows - m; ++y)
+    for (int x = m + p.num_disparities - 1; x < disp.cols - m; ++x) {
       ++total;
       if (!IsValidDisparity(disp(y, x))) continue;
       ++valid;
@@ -84,13 +84,15 @@ std::vector<std::bitset<80>> NaiveCensus(const cv::Mat1b& img, int window) {
 
 // Brute-force aggregated cost: Hamming distances of the naive codes summed over
 // the n_h x n_h window.
-int BruteForceCost(const std::vector<std::bitset<80>>& left, const std::vector<std::bitset<80>>& right,
-                   int w, const MatcherParams& p, int x, int y, int d) {
+int BruteForceCost(const std::vector<std::bitset<80>>& left,
+                   const std::vector<std::bitset<80>>& right, int w, const MatcherParams& p, int x,
+                   int y, int d) {
   const int ra = p.aggregation_window / 2;
   int cost = 0;
   for (int v = -ra; v <= ra; ++v)
     for (int u = -ra; u <= ra; ++u)
-      cost += static_cast<int>((left[(y + v) * w + x + u] ^ right[(y + v) * w + x + u - d]).count());
+      cost +=
+          static_cast<int>((left[(y + v) * w + x + u] ^ right[(y + v) * w + x + u - d]).count());
   return cost;
 }
 
@@ -108,7 +110,8 @@ void ExpectCostsMatchBruteForce(const MatcherParams& p, int w, int h, uint32_t s
     for (int x = 0; x < w; ++x)
       for (int d = 0; d < p.num_disparities; ++d) {
         const bool feasible = x >= m && x <= w - 1 - m && x - d >= m;
-        const int expected = feasible ? BruteForceCost(census_left, census_right, w, p, x, y, d) : kInfeasibleCost;
+        const int expected =
+            feasible ? BruteForceCost(census_left, census_right, w, p, x, y, d) : kInfeasibleCost;
         mismatches += costs.at<uint16_t>(d, x) != expected;
       }
     EXPECT_EQ(mismatches, 0) << "row " << y << " kernel " << matcher.kernel_name();
@@ -155,8 +158,10 @@ TEST(CensusMatcher, BordersAreInvalidNeverZero) {
   for (int y = 0; y < disp.rows; ++y)
     for (int x = 0; x < disp.cols; ++x) {
       const bool inside = y >= m && y < disp.rows - m && x >= m + 63 && x < disp.cols - m;
-      if (!inside) ASSERT_EQ(disp(y, x), kInvalidDisparity) << x << "," << y;
-      else ASSERT_EQ(disp(y, x), 5.0f) << x << "," << y;
+      if (!inside)
+        ASSERT_EQ(disp(y, x), kInvalidDisparity) << x << "," << y;
+      else
+        ASSERT_EQ(disp(y, x), 5.0f) << x << "," << y;
     }
 }
 
@@ -169,8 +174,8 @@ TEST(CensusMatcher, FractionalShiftParabolaWithinATenthOfAPixel) {
     s.seed = 3;
     const StereoPair pair = RenderScene(s, {Layer{d}});
     CensusMatcher matcher;
-    const Interior e = Evaluate(matcher.Compute(pair.left, pair.right), pair.gt_disparity,
-                                matcher.params(), 0);
+    const Interior e =
+        Evaluate(matcher.Compute(pair.left, pair.right), pair.gt_disparity, matcher.params());
     EXPECT_LT(e.mae_px, 0.1) << "d = " << d;
     EXPECT_GT(e.valid_frac, 0.99) << "d = " << d;  // a textured plane: all should pass
   }
@@ -186,7 +191,7 @@ TEST(CensusMatcher, FractionalShiftEquiangularWithinThreeHundredthsOfAPixel) {
     MatcherParams p;
     p.subpixel = SubpixelFit::kEquiangular;
     CensusMatcher matcher(p);
-    const Interior e = Evaluate(matcher.Compute(pair.left, pair.right), pair.gt_disparity, p, 0);
+    const Interior e = Evaluate(matcher.Compute(pair.left, pair.right), pair.gt_disparity, p);
     EXPECT_LT(e.mae_px, 0.03) << "d = " << d;
   }
 }
@@ -200,8 +205,8 @@ TEST(CensusMatcher, NoisyTexturedPlaneWithinAQuarterPixel) {
   s.contrast = 30.0;  // weaker texture than the default, so the noise matters
   const StereoPair pair = RenderScene(s, {Layer{23.6}});
   CensusMatcher matcher;
-  const Interior e = Evaluate(matcher.Compute(pair.left, pair.right), pair.gt_disparity,
-                              matcher.params(), 0);
+  const Interior e =
+      Evaluate(matcher.Compute(pair.left, pair.right), pair.gt_disparity, matcher.params());
   EXPECT_LT(e.mae_px, 0.25);
   EXPECT_GT(e.valid_frac, 0.95);
 }
@@ -215,6 +220,7 @@ TEST(CensusMatcher, OccludedStripFailsLeftRightCheck) {
   auto valid_share = [&](bool lr, int x0, int x1) {
     MatcherParams p;
     p.lr_check = lr;
+    p.uniqueness_check = false;  // it rejects many occluded pixels too; isolate the LR check
     CensusMatcher matcher(p);
     const cv::Mat1f disp = matcher.Compute(pair.left, pair.right);
     int valid = 0, total = 0;
@@ -269,7 +275,7 @@ TEST(CensusMatcher, RepetitiveTextureFailsUniqueness) {
     p.uniqueness_check = unique;
     CensusMatcher matcher(p);
     const cv::Mat1f disp = matcher.Compute(left, right);
-    const Interior e = Evaluate(disp, cv::Mat1f(240, 320, 10.0f), p, 0);
+    const Interior e = Evaluate(disp, cv::Mat1f(240, 320, 10.0f), p);
     return e.valid_frac;
   };
   EXPECT_EQ(valid_share(true), 0.0);
@@ -292,11 +298,11 @@ TEST(CensusMatcher, SimdPathEqualsScalarPathExactly) {
     int num_disparities;
     SubpixelFit fit;
   };
-  for (const Case& c : {Case{{320, 240}, 64, SubpixelFit::kParabola},
-                        Case{{203, 57}, 64, SubpixelFit::kEquiangular},
-                        Case{{82, 19}, 64, SubpixelFit::kParabola},  // the minimum size
-                        Case{{400, 90}, 128, SubpixelFit::kParabola},
-                        Case{{530, 40}, 256, SubpixelFit::kNone}}) {
+  for (const Case& c :
+       {Case{{320, 240}, 64, SubpixelFit::kParabola},
+        Case{{203, 57}, 64, SubpixelFit::kEquiangular},
+        Case{{82, 19}, 64, SubpixelFit::kParabola},  // the minimum size
+        Case{{400, 90}, 128, SubpixelFit::kParabola}, Case{{530, 40}, 256, SubpixelFit::kNone}}) {
     for (int kind = 0; kind < 2; ++kind) {
       // Unrelated random images (many ties and rejections), and a noisy shifted pair.
       cv::Mat1b left = RandomImage(c.size.width, c.size.height, rng), right;
@@ -307,7 +313,8 @@ TEST(CensusMatcher, SimdPathEqualsScalarPathExactly) {
         std::uniform_int_distribution<int> noise(-6, 6);
         for (int y = 0; y < left.rows; ++y)
           for (int x = 0; x < left.cols; ++x)
-            right(y, x) = cv::saturate_cast<uint8_t>(left(y, std::min(left.cols - 1, x + 7)) + noise(rng));
+            right(y, x) =
+                cv::saturate_cast<uint8_t>(left(y, std::min(left.cols - 1, x + 7)) + noise(rng));
       }
       MatcherParams p;
       p.num_disparities = c.num_disparities;
@@ -319,7 +326,8 @@ TEST(CensusMatcher, SimdPathEqualsScalarPathExactly) {
       ASSERT_EQ(simd.kernel_name(), "avx512");
       ASSERT_EQ(scalar.kernel_name(), "scalar");
       const std::string what = std::to_string(c.size.width) + "x" + std::to_string(c.size.height) +
-                               " D" + std::to_string(c.num_disparities) + " kind " + std::to_string(kind);
+                               " D" + std::to_string(c.num_disparities) + " kind " +
+                               std::to_string(kind);
       ExpectIdentical(scalar.Compute(left, right), simd.Compute(left, right), what);
       for (int y : {Margin(p), c.size.height / 2}) {
         const cv::Mat a = scalar.AggregatedCostsOfRow(left, right, y);
@@ -336,7 +344,8 @@ TEST(CensusMatcher, SimdPathEqualsScalarPathExactly) {
         CensusMatcher s2(q);
         q.allow_simd = true;
         CensusMatcher v2(q);
-        ExpectIdentical(s2.Compute(left, right), v2.Compute(left, right), what + " off " + std::to_string(off));
+        ExpectIdentical(s2.Compute(left, right), v2.Compute(left, right),
+                        what + " off " + std::to_string(off));
       }
     }
   }
@@ -365,7 +374,8 @@ TEST(CensusMatcher, ImageViewsMatchTheirCopies) {
   const cv::Mat1b left_view = wide.left(roi), right_view = wide.right(roi);
   ASSERT_FALSE(left_view.isContinuous());
   CensusMatcher a, b;
-  ExpectIdentical(a.Compute(left_view, right_view), b.Compute(left_view.clone(), right_view.clone()), "view");
+  ExpectIdentical(a.Compute(left_view, right_view),
+                  b.Compute(left_view.clone(), right_view.clone()), "view");
 }
 
 TEST(CensusMatcher, RejectsBadInput) {
@@ -391,14 +401,22 @@ TEST(CensusMatcher, RejectsBadInput) {
     edit(p);
     return p;
   };
-  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.census_window = 8; })), std::invalid_argument);
-  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.census_window = 11; })), std::invalid_argument);
-  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.aggregation_window = 10; })), std::invalid_argument);
-  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.aggregation_window = 21; })), std::invalid_argument);
-  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.num_disparities = 48; })), std::invalid_argument);
-  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.lr_max_diff_px = -1; })), std::invalid_argument);
-  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.uniqueness_ratio = -0.1; })), std::invalid_argument);
-  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.texture_min_grad = -1; })), std::invalid_argument);
+  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.census_window = 8; })),
+               std::invalid_argument);
+  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.census_window = 11; })),
+               std::invalid_argument);
+  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.aggregation_window = 10; })),
+               std::invalid_argument);
+  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.aggregation_window = 21; })),
+               std::invalid_argument);
+  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.num_disparities = 48; })),
+               std::invalid_argument);
+  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.lr_max_diff_px = -1; })),
+               std::invalid_argument);
+  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.uniqueness_ratio = -0.1; })),
+               std::invalid_argument);
+  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.texture_min_grad = -1; })),
+               std::invalid_argument);
 }
 
 }  // namespace

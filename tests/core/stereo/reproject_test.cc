@@ -52,10 +52,10 @@ TEST(Reproject, PrincipalPointLiesOnTheOpticalAxis) {
 TEST(Reproject, SkipsInvalidZeroAndFarPixels) {
   const geometry::PinholeCamera cam = Qvga();
   cv::Mat1f disp(240, 320, kInvalidDisparity);
-  disp(0, 0) = 0.0f;                                        // infinity: skipped
-  disp(1, 1) = std::numeric_limits<float>::quiet_NaN();     // not an estimate
-  disp(119, 160) = 1.0f;                                    // Z = f b: about 31 m
-  disp(120, 160) = 20.0f;                                   // about 1.6 m
+  disp(0, 0) = 0.0f;                                     // infinity: skipped
+  disp(1, 1) = std::numeric_limits<float>::quiet_NaN();  // not an estimate
+  disp(119, 160) = 1.0f;                                 // Z = f b: about 31 m
+  disp(120, 160) = 20.0f;                                // about 1.6 m
   std::vector<Eigen::Vector3d> all, near;
   EXPECT_EQ(AppendPointsInCamera(disp, cam, 0.15, all), 2);
   EXPECT_EQ(AppendPointsInCamera(disp, cam, 0.15, near, 20.0), 1);
@@ -73,9 +73,11 @@ TEST(Reproject, TransformsIntoAnotherFrame) {
   cv::Mat1f disp(240, 320, kInvalidDisparity);
   disp(30, 250) = 12.25f;
   Eigen::Matrix3d R_BC;
-  R_BC << 0, 0, 1,
-         -1, 0, 0,
+  // clang-format off
+  R_BC << 0,  0, 1,
+         -1,  0, 0,
           0, -1, 0;
+  // clang-format on
   Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();
   X_BC.linear() = R_BC;
   X_BC.translation() = Eigen::Vector3d(0.1, 0.0, 0.05);
@@ -89,12 +91,14 @@ TEST(Reproject, TransformsIntoAnotherFrame) {
 
 TEST(Reproject, RejectsAnImageOfTheWrongSize) {
   std::vector<Eigen::Vector3d> pts;
-  EXPECT_THROW(AppendPointsInCamera(cv::Mat1f(100, 100, 1.0f), Qvga(), 0.15, pts), std::invalid_argument);
+  EXPECT_THROW(AppendPointsInCamera(cv::Mat1f(100, 100, 1.0f), Qvga(), 0.15, pts),
+               std::invalid_argument);
 }
 
 TEST(Reproject, DisparityFromDepthInvertsEquationOne) {
   cv::Mat1f depth(1, 4);
-  depth << 2.0f, std::numeric_limits<float>::infinity(), 0.0f, std::numeric_limits<float>::quiet_NaN();
+  depth << 2.0f, std::numeric_limits<float>::infinity(), 0.0f,
+      std::numeric_limits<float>::quiet_NaN();
   const cv::Mat1f d = DisparityFromDepth(depth, 300.0, 0.1);
   EXPECT_FLOAT_EQ(d(0, 0), 15.0f);  // 300 * 0.1 / 2
   EXPECT_EQ(d(0, 1), kInvalidDisparity);

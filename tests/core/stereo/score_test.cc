@@ -19,12 +19,16 @@ TEST(ScoreDisparity, HandMadeCaseGivesExactPercentages) {
   // Ground truth: 8 pixels, one sky (inf -> invalid), one at 70 px (beyond
   // D = 64, not matchable), six matchable.
   cv::Mat1f gt(2, 4);
-  gt << 10, 10, 10, 10,
+  // clang-format off
+  gt << 10, 10, 10,   10,
         20, 20, kInf, 70;
+  // clang-format on
   // Estimates: errors 0, 0.5, 1.5, 2.5 | 20 invalid, 1 (=1: not bad), sky 5, 60.
   cv::Mat1f est(2, 4);
-  est << 10, 10.5f, 11.5f, 12.5f,
-         kNo, 21, 5, 60;
+  // clang-format off
+  est << 10,  10.5f, 11.5f, 12.5f,
+         kNo, 21,    5,     60;
+  // clang-format on
   const DisparityScore s = ScoreDisparity(est, gt, {0, 64});
   // E = valid estimate with valid GT: 4 + (21, 60) = 6 pixels; errors
   // 0, 0.5, 1.5, 2.5, 1, 10.

@@ -22,10 +22,10 @@ namespace saa::stereo::testing {
 
 // A rectangle [x0, x1) x [y0, y1) in left-image pixels at constant disparity.
 struct Layer {
-  double disparity_px = 0;                          // d = x_left - x_right [px]
-  int x0 = -100000, y0 = -100000;                   // default: covers everything
+  double disparity_px = 0;         // d = x_left - x_right [px]
+  int x0 = -100000, y0 = -100000;  // default: covers everything
   int x1 = 100000, y1 = 100000;
-  bool textured = true;                             // false: constant grey (no texture)
+  bool textured = true;  // false: constant grey (no texture)
 };
 
 struct SceneParams {
@@ -65,9 +65,10 @@ inline double Texture(const SceneParams& s, int layer, double u, double v) {
   double t = 0;
   for (int j = j0; j <= j1; ++j) {
     for (int i = i0; i <= i1; ++i) {
-      uint64_t h = SplitMix(s.seed ^ SplitMix(static_cast<uint64_t>(layer) * 0x100000001ull ^
-                                              SplitMix((static_cast<uint64_t>(static_cast<uint32_t>(i)) << 32) |
-                                                       static_cast<uint32_t>(j))));
+      uint64_t h = SplitMix(
+          s.seed ^ SplitMix(static_cast<uint64_t>(layer) * 0x100000001ull ^
+                            SplitMix((static_cast<uint64_t>(static_cast<uint32_t>(i)) << 32) |
+                                     static_cast<uint32_t>(j))));
       const double cu = (i + Unit(h)) * sp;
       h = SplitMix(h);
       const double cv = (j + Unit(h)) * sp;
@@ -111,8 +112,8 @@ inline StereoPair RenderScene(const SceneParams& s, const std::vector<Layer>& la
         const double t = (front >= 0 && layers[front].textured) ? Texture(s, front, u, y) : 0.0;
         if (view == 0) {
           p.left(y, x) = grey(t);
-          p.gt_disparity(y, x) = front >= 0 ? static_cast<float>(layers[front].disparity_px)
-                                            : kInvalidDisparity;
+          p.gt_disparity(y, x) =
+              front >= 0 ? static_cast<float>(layers[front].disparity_px) : kInvalidDisparity;
         } else {
           p.right(y, x) = grey(t);
         }
