@@ -38,8 +38,10 @@ struct MatcherParams {
   bool lr_check = true;            // reject where left and right winners disagree (occlusions)
   int lr_max_diff_px = 1;          // |d_L(x) - d_R(x - d_L)| allowed, integer winners [px]
   bool texture_check = true;       // reject windows too flat to match
-  double texture_min_grad = 2.0;   // min mean |I(x+1) - I(x-1)| over the n_h window [grey
-                                   // levels]: rendered flat surfaces give 0, weak texture ~5
+  double texture_min_grad = 2.0;  // min mean |I(x+1) - I(x-1)| over the n_h window [grey
+                                  // levels]: a flat surface has 0. Measured on the tree frames,
+                                  // 0.5 raises density 59 % -> 65 % (bad1 0.68 % -> 0.62 %) but
+                                  // lets 3-level sensor noise match, and noisy_tree then fails
   bool uniqueness_check = true;    // reject ambiguous minima (repetitive texture)
   double uniqueness_ratio = 0.10;  // valid only if second-best > (1 + ratio) * best, the
                                    // best's neighbours d+-1 excluded; on the benchmark scene

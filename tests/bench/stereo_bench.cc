@@ -1,15 +1,17 @@
 // Stereo matcher benchmarks (DESIGN section 8: at 320x240, single-threaded, our
 // census matcher should take at most the time of OpenCV StereoBM with window 11
-// and 64 disparities). All three matchers see the same synthetic pair: textured
-// fronto-parallel planes at several disparities with sensor noise
-// (tests/core/stereo/synthetic_pair.h), and are scored against its exact ground
-// truth (core/stereo/score.h).
+// and 64 disparities). All three matchers see the same rendered pairs: the tree-
+// approach world through the M100's front, left and right pairs with the tree 2, 4
+// and 7 m away (tests/bench/tree_frames.h), and are scored against ground-truth
+// disparity f b / Z from the depth buffer (core/stereo/score.h). Times are per pair.
+// Before the benchmarks, the program prints the scores of each frame side by side.
 //
 // stereo/census_bm also reports ratio_vs_bm: its median wall time per pair over
 // StereoBM's, measured alternately in the same run (and ratio_vs_bm_cpu, the
 // same in thread CPU time, steadier when other jobs share the cores).
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <vector>
 
@@ -19,27 +21,15 @@
 
 #include "core/stereo/block_matcher.h"
 #include "core/stereo/score.h"
-#include "tests/core/stereo/synthetic_pair.h"
+#include "tests/bench/tree_frames.h"
 
 namespace {
 
-using saa::stereo::testing::Layer;
-using saa::stereo::testing::StereoPair;
-
 constexpr int kNumDisparities = 64;  // the paper's D
 
-const StereoPair& Scene() {
-  static const StereoPair pair = [] {
-    saa::stereo::testing::SceneParams s;
-    s.noise_sigma = 2.0;  // grey levels: a rendered image plus mild sensor noise
-    s.seed = 2026;
-    return saa::stereo::testing::RenderScene(
-        s, {Layer{8.0},                               // far background, everywhere
-            Layer{19.5, 40, 30, 140, 130},            // plane at mid range
-            Layer{33.25, 170, 60, 290, 200},          // nearer plane
-            Layer{50.7, 100, 150, 180, 230, true}});  // nearest plane, low in view
-  }();
-  return pair;
+const std::vector<saa::bench::StereoFrame>& Frames() {
+  static const std::vector<saa::bench::StereoFrame> frames = saa::bench::RenderTreeFrames();
+  return frames;
 }
 
 double Median(std::vector<double> v) {
@@ -68,13 +58,31 @@ double ThreadCpuMs() {
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
-void SetScores(benchmark::State& state, const cv::Mat1f& disparity, double ms_per_pair) {
-  const saa::stereo::DisparityScore s =
-      saa::stereo::ScoreDisparity(disparity, Scene().gt_disparity, {0, kNumDisparities});
+// Mean scores over the frames of one disparity image per frame.
+saa::stereo::DisparityScore MeanScore(const std::vector<cv::Mat1f>& disparities) {
+  saa::stereo::DisparityScore mean;
+  for (size_t i = 0; i < disparities.size(); ++i) {
+    const auto s = saa::stereo::ScoreDisparity(disparities[i], Frames()[i].gt, {0, kNumDisparities});
+    mean.bad1_pct += s.bad1_pct / disparities.size();
+    mean.bad2_pct += s.bad2_pct / disparities.size();
+    mean.density_pct += s.density_pct / disparities.size();
+    mean.epe_px += s.epe_px / disparities.size();
+  }
+  return mean;
+}
+
+void SetScores(benchmark::State& state, const std::vector<cv::Mat1f>& disparities, double ms_per_pair) {
+  const saa::stereo::DisparityScore s = MeanScore(disparities);
   state.counters["bad1_pct"] = s.bad1_pct;
   state.counters["density_pct"] = s.density_pct;
   state.counters["epe_px"] = s.epe_px;
   state.counters["ms_per_pair"] = ms_per_pair;
+}
+
+cv::Mat1f Bm(cv::StereoMatcher& m, const saa::bench::StereoFrame& f) {
+  cv::Mat disp16;
+  m.compute(f.left, f.right, disp16);
+  return saa::stereo::DisparityFromFixedPoint16(disp16);
 }
 
 // The timed loop runs our matcher alone. For ratio_vs_bm, an untimed second
@@ -83,32 +91,38 @@ void SetScores(benchmark::State& state, const cv::Mat1f& disparity, double ms_pe
 void CensusBm(benchmark::State& state) {
   cv::setNumThreads(1);
   saa::stereo::CensusMatcher matcher;
+  const auto& frames = Frames();
+  std::vector<cv::Mat1f> disparities(frames.size());
   cv::Mat1f disparity;
   std::vector<double> t, census, match;
+  size_t k = 0;
   for (auto _ : state) {
+    const auto& f = frames[k++ % frames.size()];
     const auto t0 = std::chrono::steady_clock::now();
-    matcher.Compute(Scene().left, Scene().right, disparity);
+    matcher.Compute(f.left, f.right, disparity);
     t.push_back(MsSince(t0));
     census.push_back(matcher.last_times().census_ms);
     match.push_back(matcher.last_times().match_ms);
     benchmark::DoNotOptimize(disparity.data);
   }
+  for (size_t i = 0; i < frames.size(); ++i) disparities[i] = matcher.Compute(frames[i].left, frames[i].right);
   auto bm = MakeBm();
   cv::Mat bm_disparity;
   std::vector<double> ours, theirs, ours_cpu, theirs_cpu;
   for (size_t i = 0; i < t.size(); ++i) {
+    const auto& f = frames[i % frames.size()];
     auto t0 = std::chrono::steady_clock::now();
     double c0 = ThreadCpuMs();
-    matcher.Compute(Scene().left, Scene().right, disparity);
+    matcher.Compute(f.left, f.right, disparity);
     ours_cpu.push_back(ThreadCpuMs() - c0);
     ours.push_back(MsSince(t0));
     t0 = std::chrono::steady_clock::now();
     c0 = ThreadCpuMs();
-    bm->compute(Scene().left, Scene().right, bm_disparity);
+    bm->compute(f.left, f.right, bm_disparity);
     theirs_cpu.push_back(ThreadCpuMs() - c0);
     theirs.push_back(MsSince(t0));
   }
-  SetScores(state, disparity, Median(t));
+  SetScores(state, disparities, Median(t));
   state.counters["census_ms"] = Median(census);
   state.counters["match_ms"] = Median(match);
   state.counters["bm_ms"] = Median(theirs);
@@ -122,13 +136,17 @@ void OpenCvBm(benchmark::State& state) {
   auto bm = MakeBm();
   cv::Mat disp16;
   std::vector<double> t;
+  size_t k = 0;
   for (auto _ : state) {
+    const auto& f = Frames()[k++ % Frames().size()];
     const auto t0 = std::chrono::steady_clock::now();
-    bm->compute(Scene().left, Scene().right, disp16);
+    bm->compute(f.left, f.right, disp16);
     t.push_back(MsSince(t0));
     benchmark::DoNotOptimize(disp16.data);
   }
-  SetScores(state, saa::stereo::DisparityFromFixedPoint16(disp16), Median(t));
+  std::vector<cv::Mat1f> d;
+  for (const auto& f : Frames()) d.push_back(Bm(*bm, f));
+  SetScores(state, d, Median(t));
 }
 
 void OpenCvSgbm(benchmark::State& state) {
@@ -136,19 +154,47 @@ void OpenCvSgbm(benchmark::State& state) {
   auto sgbm = MakeSgbm();
   cv::Mat disp16;
   std::vector<double> t;
+  size_t k = 0;
   for (auto _ : state) {
+    const auto& f = Frames()[k++ % Frames().size()];
     const auto t0 = std::chrono::steady_clock::now();
-    sgbm->compute(Scene().left, Scene().right, disp16);
+    sgbm->compute(f.left, f.right, disp16);
     t.push_back(MsSince(t0));
     benchmark::DoNotOptimize(disp16.data);
   }
-  SetScores(state, saa::stereo::DisparityFromFixedPoint16(disp16), Median(t));
+  std::vector<cv::Mat1f> d;
+  for (const auto& f : Frames()) d.push_back(Bm(*sgbm, f));
+  SetScores(state, d, Median(t));
 }
 
 BENCHMARK(CensusBm)->Name("stereo/census_bm")->Unit(benchmark::kMillisecond);
 BENCHMARK(OpenCvBm)->Name("stereo/opencv_bm")->Unit(benchmark::kMillisecond);
 BENCHMARK(OpenCvSgbm)->Name("stereo/opencv_sgbm")->Unit(benchmark::kMillisecond);
 
+// The per-frame accuracy table: ours, StereoBM and StereoSGBM side by side.
+void PrintScoreTable() {
+  cv::setNumThreads(1);
+  saa::stereo::CensusMatcher ours;
+  auto bm = MakeBm();
+  auto sgbm = MakeSgbm();
+  std::printf("%-10s | %26s | %26s | %26s\n", "frame", "census bad1/bad2/dens/epe", "StereoBM", "StereoSGBM");
+  for (const auto& f : Frames()) {
+    std::printf("%-10s", f.name.c_str());
+    for (const cv::Mat1f& d : {ours.Compute(f.left, f.right), Bm(*bm, f), Bm(*sgbm, f)}) {
+      const auto s = saa::stereo::ScoreDisparity(d, f.gt, {0, kNumDisparities});
+      std::printf(" | %5.2f %5.2f %5.1f%% %5.2f   ", s.bad1_pct, s.bad2_pct, s.density_pct, s.epe_px);
+    }
+    std::printf("\n");
+  }
+  std::fflush(stdout);
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  PrintScoreTable();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
