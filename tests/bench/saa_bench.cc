@@ -1,0 +1,116 @@
+// The SAA pipeline and the closed loop:
+//   saa/frame         Algorithm 1 for one frame of three rendered pairs, stereo included;
+//   saa/after_stereo  the same from disparities to decision (reprojection, OG, CC,
+//                     temporal filter, avoid);
+//   sim/closed_loop_rtf  tree_approach in closed loop on one core (10 Hz, six views).
+// Goals (reported, not asserted): after_stereo <= 1 ms; frame <= 3 x census_bm + 1 ms,
+// with census_bm measured here on the same pairs (target_ms, ratio_vs_target);
+// closed-loop real-time factor >= 3.
+#include <chrono>
+
+#include <benchmark/benchmark.h>
+
+#include "core/saa/pipeline.h"
+#include "sim/render/renderer.h"
+#include "sim/render/rig_discovery.h"
+#include "sim/runner.h"
+#include "sim/scenario.h"
+#include "sim/world.h"
+
+namespace {
+
+const std::string kSrc = SAA_SOURCE_DIR;
+
+struct Frame {
+  std::vector<saa::geometry::StereoRig> rigs;
+  saa::FrameInput input;
+};
+
+// The M100 3 m before the tree (models/worlds/tree.xml), heading for a waypoint beyond it.
+const Frame& TreeFrame() {
+  static const Frame f = [] {
+    Frame out;
+    saa::sim::ModelPtr m = saa::sim::LoadComposedModel(kSrc + "/models/worlds/tree.xml", kSrc + "/models/m100.xml");
+    saa::sim::DataPtr d(mj_makeData(m.get()));
+    const int body = mj_name2id(m.get(), mjOBJ_BODY, "m100");
+    double* q = d->qpos + m->jnt_qposadr[m->body_jntadr[body]];
+    q[0] = 3.0;
+    q[2] = 2.0;
+    mj_forward(m.get(), d.get());
+    saa::sim::Renderer r(m.get());
+    r.UpdateScene(d.get());
+    for (const auto& b : saa::sim::DiscoverRigs(m.get(), body, r.width(), r.height())) {
+      out.rigs.push_back(b.rig);
+      out.input.pairs.push_back({r.RenderCamera(b.cam_l, false, false).gray.clone(),
+                                 r.RenderCamera(b.cam_r, false, false).gray.clone()});
+    }
+    out.input.p_WB = Eigen::Vector3d(3, 0, 2);
+    out.input.waypoint_W = Eigen::Vector3d(10, 0, 2);
+    out.input.altitude_m = 2.0;
+    return out;
+  }();
+  return f;
+}
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void SaaFrame(benchmark::State& state) {
+  const Frame& f = TreeFrame();
+  saa::Pipeline pipeline(f.rigs, saa::SaaParams{});
+  for (auto _ : state) benchmark::DoNotOptimize(pipeline.Process(f.input));
+  // Baseline in the same run: census_bm on the same three pairs.
+  saa::stereo::CensusMatcher matcher;
+  cv::Mat1f d;
+  const int n = 50;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) {
+    for (const auto& p : f.input.pairs) matcher.Compute(p.left, p.right, d);
+  }
+  const double census_bm_ms = MsSince(t0) / (n * f.input.pairs.size());
+  const saa::Decision dec = pipeline.Process(f.input);
+  state.counters["census_bm_ms"] = census_bm_ms;
+  state.counters["target_ms"] = 3 * census_bm_ms + 1;
+  state.counters["objects"] = static_cast<double>(dec.grid.objects_G.size());
+  state.counters["points"] = dec.num_points;
+  state.counters["og_ms"] = dec.times.og_ms;
+}
+BENCHMARK(SaaFrame)->Name("saa/frame")->Unit(benchmark::kMillisecond);
+
+void SaaAfterStereo(benchmark::State& state) {
+  const Frame& f = TreeFrame();
+  saa::Pipeline pipeline(f.rigs, saa::SaaParams{});
+  const std::vector<cv::Mat1f> disparities = pipeline.Match(f.input.pairs, nullptr);
+  for (auto _ : state) benchmark::DoNotOptimize(pipeline.Decide(disparities, f.input));
+  const saa::Decision dec = pipeline.Decide(disparities, f.input);
+  state.counters["points"] = dec.num_points;
+  state.counters["og_ms"] = dec.times.og_ms;
+  state.counters["cc_ms"] = dec.times.cc_ms;
+  state.counters["temporal_ms"] = dec.times.temporal_ms;
+  state.counters["avoid_ms"] = dec.times.avoid_ms;
+}
+BENCHMARK(SaaAfterStereo)->Name("saa/after_stereo")->Unit(benchmark::kMillisecond);
+
+void ClosedLoopRtf(benchmark::State& state) {
+  const saa::sim::Scenario sc = saa::sim::LoadScenario(kSrc + "/scenarios/tree_approach.yaml");
+  double sim_s = 0, wall_s = 0;
+  nlohmann::json last;
+  for (auto _ : state) {
+    saa::sim::Simulation sim(sc);
+    const auto t0 = std::chrono::steady_clock::now();
+    const saa::sim::RunResult r = sim.Run();
+    wall_s += MsSince(t0) / 1e3;
+    sim_s += r.metrics["sim_time_s"].get<double>();
+    last = r.metrics;
+  }
+  state.counters["real_time_factor"] = sim_s / wall_s;
+  for (const char* stage : {"render", "census", "match", "og"}) {
+    state.counters[std::string(stage) + "_p50_ms"] = last["timing_ms"][stage]["p50"].get<double>();
+  }
+}
+BENCHMARK(ClosedLoopRtf)->Name("sim/closed_loop_rtf")->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
