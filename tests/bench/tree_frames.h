@@ -1,6 +1,7 @@
 // Rendered stereo frames of the tree-approach world for benchmarks and scoring:
 // the M100's front, left and right pairs, with the tree 2, 4 and 7 m away (turning
-// the drone so the tree is in the pair's view), and ground-truth disparity f b / Z.
+// the drone so the tree is in the pair's view: on its axis for the front pair, 20 deg
+// to one side for the left and right pairs), and ground-truth disparity f b / Z.
 #pragma once
 
 #include <cmath>
@@ -37,7 +38,9 @@ inline std::vector<StereoFrame> RenderTreeFrames() {
     const Eigen::Vector3d z_B = rig.rig.X_BL.rotation().col(2);
     const double pair_yaw = std::atan2(z_B.y(), z_B.x());
     for (const double dist : {2.0, 4.0, 7.0}) {
-      const double yaw = -pair_yaw;  // body yaw so the pair looks along +x_W
+      // Body yaw so the pair looks along +x_W, turned 20 deg for the side pairs.
+      const double off = rig.rig.name == "left" ? 0.35 : rig.rig.name == "right" ? -0.35 : 0.0;
+      const double yaw = -pair_yaw + off;
       const Eigen::Vector2d p = tree - Eigen::Vector2d(dist, 0);
       double* q = d->qpos + qadr;
       q[0] = p.x();
