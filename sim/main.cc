@@ -1,6 +1,7 @@
 // saa_sim: the testbed's command-line program. See README "Command line".
 // Exit codes: 0 success/pass, 1 completed but failed, 2 bad input, 3 crash.
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +12,9 @@
 #include "sim/errors.h"
 
 int main(int argc, char** argv) {
+  // One llvmpipe thread unless the caller says otherwise: the 320x240 views gain
+  // nothing from more (measured), and two runs on two cores must not oversubscribe.
+  setenv("LP_NUM_THREADS", "1", /*overwrite=*/0);
   CLI::App app{"saa_sim: stereo sense-and-avoid quadrotor testbed (MuJoCo + OSMesa)"};
   app.require_subcommand(1);
 

@@ -150,6 +150,16 @@ TEST_F(BadInput, VehicleWithUnknownActuator) {
   ExpectRejected("run " + Scenario(v), {"v.yaml", "'rotors'", "'a'"});
 }
 
+TEST_F(BadInput, DivergedRunExitsThreeAndRecordsWhy) {
+  // Not bad input: a run that leaves the world is a crash, and its results are kept.
+  const Outcome o = Exec("run " + Scenario(Valid() + "world_radius_m: 1.5\n") + " --out " + out_);
+  EXPECT_EQ(o.code, 3) << o.err;
+  std::ifstream in(out_ + "/metrics.json");
+  const std::string metrics((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(metrics.find("\"result\": \"crash\""), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("left the world"), std::string::npos) << metrics;
+}
+
 TEST_F(BadInput, UnknownOption) {
   ExpectRejected("run " + Scenario(Valid()) + " --frobnicate", {"frobnicate"});
 }
