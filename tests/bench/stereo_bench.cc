@@ -131,41 +131,25 @@ void CensusBm(benchmark::State& state) {
   state.SetLabel(std::string(matcher.kernel_name()));
 }
 
-void OpenCvBm(benchmark::State& state) {
+// An OpenCV matcher on the frames, timed per pair and scored like ours.
+void OpenCv(benchmark::State& state, cv::Ptr<cv::StereoMatcher> matcher) {
   cv::setNumThreads(1);
-  auto bm = MakeBm();
   cv::Mat disp16;
   std::vector<double> t;
   size_t k = 0;
   for (auto _ : state) {
     const auto& f = Frames()[k++ % Frames().size()];
     const auto t0 = std::chrono::steady_clock::now();
-    bm->compute(f.left, f.right, disp16);
+    matcher->compute(f.left, f.right, disp16);
     t.push_back(MsSince(t0));
     benchmark::DoNotOptimize(disp16.data);
   }
   std::vector<cv::Mat1f> d;
-  for (const auto& f : Frames()) d.push_back(Bm(*bm, f));
+  for (const auto& f : Frames()) d.push_back(Bm(*matcher, f));
   SetScores(state, d, Median(t));
 }
-
-void OpenCvSgbm(benchmark::State& state) {
-  cv::setNumThreads(1);
-  auto sgbm = MakeSgbm();
-  cv::Mat disp16;
-  std::vector<double> t;
-  size_t k = 0;
-  for (auto _ : state) {
-    const auto& f = Frames()[k++ % Frames().size()];
-    const auto t0 = std::chrono::steady_clock::now();
-    sgbm->compute(f.left, f.right, disp16);
-    t.push_back(MsSince(t0));
-    benchmark::DoNotOptimize(disp16.data);
-  }
-  std::vector<cv::Mat1f> d;
-  for (const auto& f : Frames()) d.push_back(Bm(*sgbm, f));
-  SetScores(state, d, Median(t));
-}
+void OpenCvBm(benchmark::State& state) { OpenCv(state, MakeBm()); }
+void OpenCvSgbm(benchmark::State& state) { OpenCv(state, MakeSgbm()); }
 
 BENCHMARK(CensusBm)->Name("stereo/census_bm")->Unit(benchmark::kMillisecond);
 BENCHMARK(OpenCvBm)->Name("stereo/opencv_bm")->Unit(benchmark::kMillisecond);
