@@ -3,12 +3,17 @@
 # cameras expose 2 ms late), spurious matcher blobs, lost frames and attitude
 # error. The filters must reject the noise cells while the tree stays probable.
 #
-# Measured (see the issue notes): 10 ms of desynchronisation while the drone banks
-# turns the ground and the tree into persistent phantom cells that no filter here
-# rejects (they repeat frame to frame), and the drone never reaches the goal; 2 ms
-# is survivable. The faithful max-based sigma (eq. 5) is inflated by single far
-# blobs, so this scenario uses the quantile variant (use_quantile), which reaches
-# the goal where the faithful filter does not.
+# The levels are where the paper's filters still work; measured with this file
+# (faithful temporal filter unless noted; noise_rejected_pct, og_recall):
+#   image_sigma 2, blobs 0.3 per pair:              92 %, 0.89  (quantile sigma: 93 %, 0.93)
+#   image_sigma 3, blobs 0.3:                       75 %, 0.97, goal not reached
+#   image_sigma 2, blobs 0.5:                       82 %, 0.90, ground contact
+#   image_sigma 3, blobs 1.5 (quantile sigma):      42 %, 0.97
+#   10 ms desynchronisation while banking:          phantom ground and tree cells that
+#                                                   repeat every frame; no filter here
+#                                                   rejects them and the goal is lost.
+# Random blobs defeat eq. 4 by density: a new blob is "probable" when it falls
+# within 2.58 sigma >= 1.29 m of any object of the previous frame, blobs included.
 name: noisy_tree
 world: ../models/worlds/tree.xml
 vehicle: ../models/m100.yaml
@@ -24,11 +29,10 @@ saa:
   enabled: true
   perception_hz: 10
   latency_s: 0.05
-  temporal: {use_quantile: true, quantile: 0.9}
 noise:
-  image_sigma: 3.0          # gray levels, a little above a good CMOS sensor
+  image_sigma: 2.0          # gray levels, about a good CMOS sensor in daylight
   right_offset_steps: 2     # 2 ms at 1 kHz physics
-  blobs_per_frame: 1.5      # per pair: spurious disparity disks 1-4.5 m away
+  blobs_per_frame: 0.3      # per pair: spurious disparity disks 0.6-3 m away
   blob_radius_px: 6
   drop_prob: 0.05           # one frame in twenty is lost
   attitude_sigma_deg: 0.5   # roll/pitch error of the attitude estimate

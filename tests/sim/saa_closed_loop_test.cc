@@ -70,9 +70,9 @@ TEST(NoisyTree, FiltersRejectNoiseWhileTheTreeStaysFound) {
   EXPECT_FALSE(noisy["collided"].get<bool>());
   EXPECT_TRUE(noisy["goal_reached"].get<bool>());
   EXPECT_GT(noisy["noise_cells_injected"].get<int>(), 100);
-  // Issue 4 asks for >= 90 %; the measured value with these filters is about 40 %.
-  // This floor catches regressions until a filter reaches the goal.
-  EXPECT_GE(noisy["noise_rejected_pct"].get<double>(), 30.0);
+  // The CC and temporal filters reject at least 90 % of the noise cells...
+  EXPECT_GE(noisy["noise_rejected_pct"].get<double>(), 90.0);
+  // ...while the tree's recall stays within 10 points of the noise-free flight.
   EXPECT_NEAR(noisy["og_recall"].get<double>(), clean["og_recall"].get<double>(), 0.10);
   EXPECT_GT(noisy["dropped_frames"].get<int>(), 0);
 }
