@@ -233,3 +233,27 @@ TEST(AvoidTest, RejectsBadParametersAndNonFiniteInput) {
 
 }  // namespace
 }  // namespace saa::avoid
+
+namespace saa::avoid {
+namespace {
+
+TEST(AvoidFloorTest, NoSetpointBelowTheFloor) {
+  // A wall of objects ahead and a waypoint low down: without a floor the search
+  // dives; with one, every setpoint stays at or above it.
+  std::vector<Eigen::Vector3d> wall;
+  for (double y = -3; y <= 3; y += 0.5) {
+    for (double z = -1.0; z <= 3; z += 0.5) wall.emplace_back(1.0, y, z);
+  }
+  const Eigen::Vector3d waypoint(10, 0, -5);
+  AvoidParams p;
+  const AvoidDecision free = DecideAvoid(wall, waypoint, p);
+  ASSERT_EQ(free.kind, AvoidKind::kAvoid);
+  EXPECT_LT(free.setpoint_G.z(), -1.0);
+  p.floor_z_G = -1.0;
+  const AvoidDecision floored = DecideAvoid(wall, waypoint, p);
+  ASSERT_NE(floored.kind, AvoidKind::kContinue);
+  EXPECT_GE(floored.setpoint_G.z(), -1.0);
+}
+
+}  // namespace
+}  // namespace saa::avoid
