@@ -224,6 +224,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   gain("kv", &s.gains.kv);
   gain("kR", &s.gains.kR);
   gain("kW", &s.gains.kW);
+  s.gains.max_tilt_deg = ctl.GetPositive("max_tilt_deg", s.gains.max_tilt_deg);
   ctl.Finish();
 
   YamlMap pass = top.Sub("pass");
