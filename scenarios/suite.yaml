@@ -1,5 +1,6 @@
-# The default scenario suite: what scripts/run flies. Paths are relative to this
-# file. Short variants for the tests live under tests/data/, not here.
+# The default scenario suite: what scripts/run and `saa_sim batch scenarios/suite.yaml`
+# fly. Paths are relative to this file. Short variants for the tests live under
+# tests/, not here, so `saa_sim batch scenarios/` never sweeps them in.
 scenarios:
   - hover.yaml
   - waypoints.yaml
@@ -8,3 +9,5 @@ scenarios:
   - side_threat.yaml
   - forest.yaml
   - noisy_tree.yaml
+repeats: 1        # runs per scenario; repeat r runs with seed + r
+# seed: 1         # a base seed for every scenario; absent: each scenario's own

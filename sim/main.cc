@@ -2,10 +2,13 @@
 // Exit codes: 0 success/pass, 1 completed but failed, 2 bad input, 3 crash.
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <filesystem>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "sim/batch.h"
 #include "sim/cli_render.h"
 #include "sim/cli_run.h"
 #include "sim/cli_stereo.h"
@@ -47,6 +50,25 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--out", rc.out_dir, "Output folder")->required();
   render_cmd->add_option("--set", rc.sets, "Override a scenario key: key.path=value (repeatable)");
 
+  saa::sim::BatchCommand bc;
+  CLI::App* batch_cmd = app.add_subcommand("batch", "Run scenarios as parallel child processes, with a summary");
+  batch_cmd->add_option("inputs", bc.inputs, "Scenario files, folders of them, or a suite file")->required();
+  batch_cmd->add_option("-j,--jobs", bc.jobs, "Parallel runs (default: one per core)")->check(CLI::PositiveNumber);
+  batch_cmd->add_option("--repeat", bc.repeat, "Runs per scenario (default: the suite's, else 1)")->check(CLI::PositiveNumber);
+  batch_cmd->add_option("--seed", bc.seed, "Base seed; repeat r uses base + r (default: each scenario's seed)")
+      ->check(CLI::NonNegativeNumber);
+  batch_cmd->add_option("--out", bc.out_dir, "Output folder (default: results/runs/<timestamp>)");
+  batch_cmd->add_flag("--resume", bc.resume, "Skip runs whose results are complete");
+  batch_cmd->add_option("--timeout-s", bc.timeout_s, "Kill a run after this long [s]")->check(CLI::PositiveNumber);
+  batch_cmd->add_option("--set", bc.sets, "Override a key in every scenario: key.path=value (repeatable)");
+  batch_cmd->add_flag("--manifest", bc.manifest, "Print one self-contained `saa_sim run` command per run, run nothing");
+  batch_cmd->add_option("--images", bc.images, "Diagnostic images of every run: none, events or every")
+      ->check(CLI::IsMember({"none", "events", "every"}));
+
+  std::string summarize_dir;
+  CLI::App* summarize_cmd = app.add_subcommand("summarize", "Write summary.csv and summary.json of a results folder");
+  summarize_cmd->add_option("dir", summarize_dir, "Folder of run folders")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -61,6 +83,20 @@ int main(int argc, char** argv) {
     if (*run_cmd) return saa::sim::RunScenarioCommand(run);
     if (*stereo_cmd) return saa::sim::RunStereoCommand(st);
     if (*render_cmd) return saa::sim::RunRenderCommand(rc);
+    if (*batch_cmd) {
+      if (bc.out_dir.empty()) {
+        char stamp[32];
+        const std::time_t now = std::time(nullptr);
+        std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", std::gmtime(&now));
+        bc.out_dir = std::string("results/runs/") + stamp;
+      }
+      return saa::sim::RunBatchCommand(bc, std::filesystem::read_symlink("/proc/self/exe").string());
+    }
+    if (*summarize_cmd) {
+      const auto rows = saa::sim::Summarize(summarize_dir);
+      std::printf("summarize: %zu runs -> %s/summary.csv\n", rows.size(), summarize_dir.c_str());
+      return 0;
+    }
   } catch (const saa::sim::InputError& e) {
     std::fprintf(stderr, "saa_sim: error: %s\n", e.what());
     return 2;

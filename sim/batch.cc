@@ -1,0 +1,314 @@
+#include "sim/batch.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "sim/errors.h"
+#include "sim/io.h"
+#include "sim/scenario.h"
+#include "sim/yaml_reader.h"
+
+namespace saa::sim {
+namespace fs = std::filesystem;
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void OnInterrupt(int) { g_interrupted = 1; }
+
+// Columns of summary.csv: the headline metrics (missing ones stay empty).
+const char* const kColumns[] = {"run", "scenario", "repeat", "seed", "result", "reason", "collided",
+                                "ground_contact", "goal_reached", "time_to_goal_s", "min_clearance_m",
+                                "near_miss_count", "near_miss_time_s", "bubble_violation_time_s",
+                                "avoid_commands", "og_precision", "og_recall", "noise_rejected_pct",
+                                "stereo_bad1_pct", "pos_rmse_m", "max_tilt_deg", "sim_time_s",
+                                "wall_time_s", "real_time_factor"};
+
+void AddScenarios(const fs::path& p, std::vector<std::string>* out, int* repeat, long* seed) {
+  if (fs::is_directory(p)) {
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(p)) {
+      const fs::path f = e.path();
+      if (f.extension() != ".yaml" || f.filename() == "suite.yaml") continue;
+      files.push_back(fs::weakly_canonical(f).string());
+    }
+    std::sort(files.begin(), files.end());
+    out->insert(out->end(), files.begin(), files.end());
+    return;
+  }
+  if (!fs::is_regular_file(p)) throw InputError("batch: " + p.string() + ": no such file or folder");
+  YAML::Node root = LoadYamlFile(p.string());
+  if (!root["scenarios"]) {  // a scenario
+    out->push_back(fs::weakly_canonical(p).string());
+    return;
+  }
+  // A suite: its scenarios, repeats and base seed.
+  const std::set<std::string> none;
+  YamlMap m(root, p.string(), "", &none);
+  for (const auto& s : m.GetStrings("scenarios")) {
+    const fs::path f = p.parent_path() / s;
+    if (!fs::is_regular_file(f)) m.Fail("scenarios", "file not found: " + s);
+    out->push_back(fs::weakly_canonical(f).string());
+  }
+  if (m.Has("repeats")) *repeat = static_cast<int>(m.GetUInt("repeats", 1));
+  if (m.Has("seed")) *seed = static_cast<long>(m.GetUInt("seed", 0));
+  m.Finish();
+}
+
+std::string Cell(const nlohmann::json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) {
+    std::string s = v.get<std::string>();
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+    return q + "\"";
+  }
+  return v.dump();
+}
+
+std::string Clock(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<BatchRun> PlanBatch(const BatchCommand& cmd, int* repeat_out) {
+  if (cmd.inputs.empty()) throw InputError("batch: give scenario files, a folder or a suite file");
+  std::vector<std::string> files;
+  int suite_repeat = 0;
+  long suite_seed = -1;
+  for (const auto& in : cmd.inputs) AddScenarios(in, &files, &suite_repeat, &suite_seed);
+  if (files.empty()) throw InputError("batch: no scenario files in " + cmd.inputs.front());
+  const int repeat = cmd.repeat > 0 ? cmd.repeat : suite_repeat > 0 ? suite_repeat : 1;
+  const long base = cmd.seed >= 0 ? cmd.seed : suite_seed;
+  if (repeat_out) *repeat_out = repeat;
+  std::vector<BatchRun> runs;
+  std::map<std::string, int> names;
+  for (const auto& f : files) {
+    const Scenario sc = LoadScenario(f, cmd.sets);  // bad input stops the batch before it starts
+    if (names[sc.name]++) throw InputError("batch: two scenarios are named '" + sc.name + "' (" + f + ")");
+    for (int r = 0; r < repeat; ++r) {
+      BatchRun run;
+      run.scenario = f;
+      run.name = sc.name;
+      run.repeat = r;
+      run.seed = static_cast<uint64_t>(base >= 0 ? base : static_cast<long>(sc.seed)) + r;
+      char id[16];
+      std::snprintf(id, sizeof id, "_r%02d", r);
+      run.id = repeat > 1 ? sc.name + id : sc.name;
+      runs.push_back(run);
+    }
+  }
+  return runs;
+}
+
+nlohmann::json Summarize(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw InputError("summarize: " + dir + " is not a folder");
+  std::vector<fs::path> runs;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.is_directory() && fs::is_regular_file(e.path() / "metrics.json")) runs.push_back(e.path());
+  }
+  std::sort(runs.begin(), runs.end());
+  nlohmann::json rows = nlohmann::json::array();
+  std::ostringstream csv;
+  for (size_t i = 0; i < std::size(kColumns); ++i) csv << (i ? "," : "") << kColumns[i];
+  csv << "\n";
+  for (const auto& r : runs) {
+    nlohmann::json m;
+    try {
+      std::ifstream in(r / "metrics.json");
+      m = nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+      m = {{"result", "crash"}, {"reason", std::string("unreadable metrics.json: ") + e.what()}};
+    }
+    nlohmann::json row;
+    row["run"] = r.filename().string();
+    for (const char* k : kColumns) {
+      if (std::string(k) != "run") row[k] = m.contains(k) ? m[k] : nlohmann::json(nullptr);
+    }
+    if (m.contains("batch")) {
+      row["repeat"] = m["batch"]["repeat"];
+    }
+    for (size_t i = 0; i < std::size(kColumns); ++i) csv << (i ? "," : "") << Cell(row[kColumns[i]]);
+    csv << "\n";
+    rows.push_back(row);
+  }
+  WriteFileAtomic(dir + "/summary.json", rows.dump(2) + "\n");
+  WriteFileAtomic(dir + "/summary.csv", csv.str());
+  return rows;
+}
+
+int RunBatchCommand(const BatchCommand& cmd, const std::string& self_exe) {
+  const std::vector<BatchRun> runs = PlanBatch(cmd);
+  const std::string out = cmd.out_dir;
+  if (cmd.manifest) {
+    for (const auto& r : runs) {
+      std::printf("%s run %s --out %s/%s --quiet --images %s --set seed=%llu", self_exe.c_str(), r.scenario.c_str(),
+                  fs::absolute(out).c_str(), r.id.c_str(), cmd.images.c_str(), static_cast<unsigned long long>(r.seed));
+      for (const auto& s : cmd.sets) std::printf(" --set '%s'", s.c_str());
+      std::printf("\n");
+    }
+    return 0;
+  }
+  fs::create_directories(out);
+  const int jobs = cmd.jobs > 0 ? cmd.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const bool tty = isatty(STDERR_FILENO);
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
+
+  struct Child {
+    pid_t pid;
+    size_t run;
+    std::chrono::steady_clock::time_point start;
+  };
+  std::vector<Child> active;
+  size_t next = 0, done = 0, failed = 0, skipped = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto progress = [&](const std::string& line) {
+    if (tty) {
+      const size_t total = runs.size();
+      const int width = 30;
+      const int filled = total ? static_cast<int>(width * done / total) : width;
+      const size_t ran = done - skipped;  // elapsed time per finished run already reflects -j
+      const double eta = ran ? elapsed() / ran * (total - done) : 0;
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu done, %zu failed, ETA %s  ", std::string(filled, '#').c_str(),
+                   std::string(width - filled, '.').c_str(), done, total, failed, Clock(eta).c_str());
+      if (done == total) std::fprintf(stderr, "\n");
+    } else if (!line.empty()) {
+      std::fprintf(stderr, "[%zu/%zu] %s\n", done, runs.size(), line.c_str());
+    }
+  };
+  // A run that ended without writing its own metrics gets them from here.
+  auto record_crash = [&](const BatchRun& r, const std::string& reason) {
+    nlohmann::json m = {{"scenario", r.name}, {"seed", r.seed}, {"result", "crash"}, {"reason", reason},
+                        {"batch", {{"repeat", r.repeat}}}};
+    fs::create_directories(out + "/" + r.id);
+    WriteFileAtomic(out + "/" + r.id + "/metrics.json", m.dump(2) + "\n");
+  };
+  auto finish = [&](const Child& c, int status, bool timed_out) {
+    const BatchRun& r = runs[c.run];
+    const std::string metrics = out + "/" + r.id + "/metrics.json";
+    std::string result = "crash", reason;
+    if (timed_out) {
+      reason = "timeout after " + std::to_string(static_cast<int>(cmd.timeout_s)) + " s";
+      record_crash(r, reason);
+    } else if (WIFSIGNALED(status)) {
+      reason = "killed by signal " + std::to_string(WTERMSIG(status));
+      record_crash(r, reason);
+    } else if (WIFEXITED(status) && WEXITSTATUS(status) <= 3 && WEXITSTATUS(status) != 2 && fs::exists(metrics)) {
+      std::ifstream in(metrics);
+      nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
+      result = m.is_object() && m.contains("result") ? m["result"].get<std::string>() : "crash";
+      reason = m.is_object() && m.contains("reason") ? m["reason"].get<std::string>() : "";
+      if (m.is_object()) {
+        m["batch"] = {{"repeat", r.repeat}};
+        WriteFileAtomic(metrics, m.dump(2) + "\n");
+      }
+    } else {
+      reason = "exit code " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + " (see log.txt)";
+      record_crash(r, reason);
+    }
+    ++done;
+    if (result != "pass") ++failed;
+    progress(r.id + ": " + result + (reason.empty() ? "" : " (" + reason + ")"));
+  };
+
+  while ((next < runs.size() || !active.empty())) {
+    while (!g_interrupted && next < runs.size() && static_cast<int>(active.size()) < jobs) {
+      const BatchRun& r = runs[next];
+      const std::string dir = out + "/" + r.id;
+      if (cmd.resume && fs::exists(dir + "/metrics.json")) {
+        ++next;
+        ++done;
+        ++skipped;
+        progress(r.id + ": skipped (complete)");
+        continue;
+      }
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+      std::vector<std::string> args = {self_exe, "run", r.scenario, "--out", dir, "--quiet", "--images", cmd.images,
+                                       "--set", "seed=" + std::to_string(r.seed)};
+      for (const auto& s : cmd.sets) {
+        args.push_back("--set");
+        args.push_back(s);
+      }
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error("batch: fork failed");
+      if (pid == 0) {
+        setenv("LP_NUM_THREADS", "1", 1);  // two runs on two cores must not oversubscribe
+        setpgid(0, 0);                     // Ctrl-C reaches the batch, which stops children itself
+        const int fd = open((dir + "/log.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd >= 0) {
+          dup2(fd, STDOUT_FILENO);
+          dup2(fd, STDERR_FILENO);
+          close(fd);
+        }
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(self_exe.c_str(), argv.data());
+        _exit(127);
+      }
+      active.push_back({pid, next, std::chrono::steady_clock::now()});
+      ++next;
+    }
+    if (g_interrupted) {
+      for (const Child& c : active) kill(c.pid, SIGTERM);
+    }
+    bool reaped = false;
+    for (size_t i = 0; i < active.size(); ++i) {
+      int status = 0;
+      const pid_t p = waitpid(active[i].pid, &status, WNOHANG);
+      const bool late = std::chrono::duration<double>(std::chrono::steady_clock::now() - active[i].start).count() > cmd.timeout_s;
+      if (p == 0 && late && !g_interrupted) {
+        kill(active[i].pid, SIGKILL);
+        waitpid(active[i].pid, &status, 0);
+        finish(active[i], status, true);
+      } else if (p == active[i].pid) {
+        if (g_interrupted && WIFSIGNALED(status)) {
+          fs::remove_all(out + "/" + runs[active[i].run].id);  // stopped, not a result
+        } else {
+          finish(active[i], status, false);
+        }
+      } else {
+        continue;
+      }
+      active.erase(active.begin() + static_cast<long>(i));
+      --i;
+      reaped = true;
+    }
+    if (g_interrupted && active.empty()) break;
+    if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // The verdict covers this batch's runs, including results kept by --resume.
+  const nlohmann::json rows = Summarize(out);
+  std::set<std::string> planned;
+  for (const auto& r : runs) planned.insert(r.id);
+  size_t not_passed = 0;
+  for (const auto& row : rows) {
+    if (planned.count(row["run"].get<std::string>()) && row["result"] != "pass") ++not_passed;
+  }
+  std::fprintf(stderr, "batch: %zu/%zu runs, %zu not passed -> %s/summary.csv\n", done, runs.size(), not_passed,
+               out.c_str());
+  if (g_interrupted) return 130;
+  return not_passed ? 1 : 0;
+}
+
+}  // namespace saa::sim

@@ -1,0 +1,45 @@
+// Batches of runs on several cores: one child process per run (fork/exec of
+// `saa_sim run`), isolated so that a crash, a hang or a failed run is recorded
+// with its reason while the batch goes on; plus the summary of a results folder.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace saa::sim {
+
+struct BatchCommand {
+  std::vector<std::string> inputs;  // scenario files, folders of them, or a suite file
+  int jobs = 0;                     // -j: parallel runs (0: one per core)
+  int repeat = 0;                   // --repeat: runs per scenario (0: the suite's, else 1)
+  long seed = -1;                   // --seed: base seed (< 0: each scenario's own)
+  std::string out_dir;              // --out
+  bool resume = false;              // --resume: skip runs whose results are complete
+  double timeout_s = 900;           // --timeout-s: a run taking longer is killed [s]
+  std::vector<std::string> sets;    // --set, passed to every run
+  bool manifest = false;            // --manifest: print one `saa_sim run` per run instead
+  std::string images = "events";    // --images for every run
+};
+
+// One planned run.
+struct BatchRun {
+  std::string id;        // folder name under out_dir, e.g. "tree_approach_r01"
+  std::string scenario;  // absolute path
+  std::string name;      // scenario name
+  int repeat = 0;        // repeat index
+  uint64_t seed = 0;     // base seed + repeat
+};
+
+// Expands inputs and validates every scenario (InputError on bad input).
+std::vector<BatchRun> PlanBatch(const BatchCommand& cmd, int* repeat_out = nullptr);
+
+// Runs the batch; returns 0 when every run passed, 1 otherwise, 130 on Ctrl-C.
+int RunBatchCommand(const BatchCommand& cmd, const std::string& self_exe);
+
+// Reads every DIR/<run>/metrics.json and writes DIR/summary.json and DIR/summary.csv
+// (atomically), one row per run, sorted by run folder. Returns the rows.
+nlohmann::json Summarize(const std::string& dir);
+
+}  // namespace saa::sim

@@ -1,0 +1,161 @@
+// `saa_sim batch` and `saa_sim summarize`: child processes per run, crashes and
+// kills recorded while the rest finish, resume, manifest, seeds of repeats, exit codes.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSrc = SAA_SOURCE_DIR;
+const std::string kSim = std::string(SAA_BINARY_DIR) + "/bin/saa_sim";
+
+int Exec(const std::string& args) {
+  const int status = std::system((kSim + " " + args + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+nlohmann::json Read(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+std::string Text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Batch : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("saa_batch_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "scen");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  // A hover scenario file with extra keys.
+  std::string Scenario(const std::string& name, const std::string& extra) {
+    const fs::path p = dir_ / "scen" / (name + ".yaml");
+    std::ofstream(p) << "name: " << name << "\nworld: " << kSrc << "/models/worlds/empty.xml\nvehicle: " << kSrc
+                     << "/models/m100.yaml\nstart: {position: [0, 0, 2]}\nseed: 5\n" << extra;
+    return p.string();
+  }
+  fs::path dir_;
+};
+
+TEST_F(Batch, CrashIsRecordedAndTheOthersFinish) {
+  const std::string ok = Scenario("ok", "duration_s: 0.5\n");
+  const std::string bad = Scenario("diverges", "duration_s: 0.5\nworld_radius_m: 1.5\n");
+  const fs::path out = dir_ / "out";
+  EXPECT_EQ(Exec("batch " + ok + " " + bad + " -j 2 --out " + out.string()), 1);
+  const nlohmann::json rows = Read(out / "summary.json");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["run"], "diverges");
+  EXPECT_EQ(rows[0]["result"], "crash");
+  EXPECT_NE(rows[0]["reason"].get<std::string>().find("left the world"), std::string::npos);
+  EXPECT_EQ(rows[1]["result"], "pass");
+  // summarize rebuilds the same summary from the folders.
+  const std::string csv = Text(out / "summary.csv");
+  EXPECT_EQ(Exec("summarize " + out.string()), 0);
+  EXPECT_EQ(Text(out / "summary.csv"), csv);
+}
+
+TEST_F(Batch, KilledChildIsACrashWhileTheOtherPasses) {
+  const std::string slow = Scenario("slow", "duration_s: 30000\n");  // minutes of wall time
+  const std::string quick = Scenario("quick", "duration_s: 0.5\n");
+  const fs::path out = dir_ / "out";
+  const pid_t batch = fork();
+  if (batch == 0) {
+    execl(kSim.c_str(), kSim.c_str(), "batch", slow.c_str(), quick.c_str(), "-j", "2", "--out", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Find the child running the slow scenario and kill it by hand.
+  pid_t victim = -1;
+  for (int i = 0; i < 200 && victim < 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (const auto& e : fs::directory_iterator("/proc")) {
+      const std::string cmdline = Text(e.path() / "cmdline");
+      // The run child: "saa_sim\0run\0<scenario>\0...", not the batch itself.
+      if (cmdline.find(std::string("\0run\0", 5) + slow) != std::string::npos) {
+        victim = std::stoi(e.path().filename().string());
+      }
+    }
+  }
+  ASSERT_GT(victim, 0);
+  kill(victim, SIGKILL);
+  int status = 0;
+  waitpid(batch, &status, 0);
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const nlohmann::json rows = Read(out / "summary.json");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0]["run"], "quick");
+  EXPECT_EQ(rows[0]["result"], "pass");
+  EXPECT_EQ(rows[1]["result"], "crash");
+  EXPECT_EQ(rows[1]["reason"], "killed by signal 9");
+}
+
+TEST_F(Batch, TimeoutKillsAHungRun) {
+  const std::string slow = Scenario("slow", "duration_s: 30000\n");  // minutes of wall time
+  const fs::path out = dir_ / "out";
+  EXPECT_EQ(Exec("batch " + slow + " --timeout-s 1 --out " + out.string()), 1);
+  const nlohmann::json rows = Read(out / "summary.json");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0]["result"], "crash");
+  EXPECT_NE(rows[0]["reason"].get<std::string>().find("timeout"), std::string::npos);
+}
+
+TEST_F(Batch, RepeatsGetDerivedSeedsAndResumeSkipsCompleteRuns) {
+  const std::string ok = Scenario("ok", "duration_s: 0.5\n");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(Exec("batch " + ok + " --repeat 3 --out " + out.string()), 0);
+  const nlohmann::json rows = Read(out / "summary.json");
+  ASSERT_EQ(rows.size(), 3u);
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_EQ(rows[r]["run"], "ok_r0" + std::to_string(r));
+    EXPECT_EQ(rows[r]["seed"], 5 + r);  // the scenario's seed + repeat
+  }
+  const auto before = fs::last_write_time(out / "ok_r01" / "metrics.json");
+  fs::remove_all(out / "ok_r02");
+  ASSERT_EQ(Exec("batch " + ok + " --repeat 3 --resume --out " + out.string()), 0);
+  EXPECT_EQ(fs::last_write_time(out / "ok_r01" / "metrics.json"), before);  // kept
+  EXPECT_TRUE(fs::exists(out / "ok_r02" / "metrics.json"));                 // redone
+  EXPECT_EQ(Read(out / "summary.json").size(), 3u);
+}
+
+TEST_F(Batch, ManifestPrintsOneRunCommandPerRun) {
+  const std::string ok = Scenario("ok", "duration_s: 0.5\n");
+  const std::string cmd = kSim + " batch " + ok + " --repeat 2 --seed 40 --manifest --out " + (dir_ / "m").string();
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string text;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p)) text += buf;
+  pclose(p);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2);
+  EXPECT_NE(text.find(" run " + ok), std::string::npos);
+  EXPECT_NE(text.find("--set seed=40"), std::string::npos);
+  EXPECT_NE(text.find("--set seed=41"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "m"));  // nothing ran
+}
+
+TEST_F(Batch, BadInputExitsTwoBeforeAnyRun) {
+  const std::string ok = Scenario("ok", "duration_s: 0.5\n");
+  const std::string bad = Scenario("bad", "colour: red\n");
+  const fs::path out = dir_ / "out";
+  EXPECT_EQ(Exec("batch " + ok + " " + bad + " --out " + out.string()), 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
