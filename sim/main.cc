@@ -12,6 +12,7 @@
 #include "sim/cli_render.h"
 #include "sim/cli_run.h"
 #include "sim/cli_stereo.h"
+#include "sim/regress.h"
 #include "sim/errors.h"
 
 int main(int argc, char** argv) {
@@ -69,6 +70,12 @@ int main(int argc, char** argv) {
   CLI::App* summarize_cmd = app.add_subcommand("summarize", "Write summary.csv and summary.json of a results folder");
   summarize_cmd->add_option("dir", summarize_dir, "Folder of run folders")->required();
 
+  saa::sim::RegressCommand rg;
+  CLI::App* regress_cmd = app.add_subcommand("regress", "Compare a batch against a baseline; exit 1 on regression");
+  regress_cmd->add_option("--baseline", rg.baseline, "Baseline results folder")->required();
+  regress_cmd->add_option("--current", rg.current, "Current results folder")->required();
+  regress_cmd->add_option("--tolerances", rg.tolerances, "Tolerances YAML (default: built-in, as results/tolerances.yaml)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -92,6 +99,7 @@ int main(int argc, char** argv) {
       }
       return saa::sim::RunBatchCommand(bc, std::filesystem::read_symlink("/proc/self/exe").string());
     }
+    if (*regress_cmd) return saa::sim::RunRegressCommand(rg);
     if (*summarize_cmd) {
       const auto rows = saa::sim::Summarize(summarize_dir);
       std::printf("summarize: %zu runs -> %s/summary.csv\n", rows.size(), summarize_dir.c_str());
