@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -112,6 +113,24 @@ std::vector<BatchRun> PlanBatch(const BatchCommand& cmd, int* repeat_out) {
       char id[16];
       std::snprintf(id, sizeof id, "_r%02d", r);
       run.id = repeat > 1 ? sc.name + id : sc.name;
+      // Monte Carlo: a generator per run, seeded from the base seed and the repeat.
+      std::mt19937_64 rng(run.seed * 0x9E3779B97F4A7C15ULL + 0x5AA);
+      for (const VarySpec& v : sc.vary) {
+        std::string value;
+        if (v.range) {
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "%.6g", std::uniform_real_distribution<double>(v.range->first, v.range->second)(rng));
+          value = buf;
+        } else {
+          value = v.choices[std::uniform_int_distribution<size_t>(0, v.choices.size() - 1)(rng)];
+        }
+        run.draws.push_back(v.key + "=" + value);
+      }
+      if (!run.draws.empty()) {
+        std::vector<std::string> sets = cmd.sets;
+        sets.insert(sets.end(), run.draws.begin(), run.draws.end());
+        (void)LoadScenario(f, sets);  // a drawn value of the wrong type is bad input
+      }
       runs.push_back(run);
     }
   }
@@ -162,6 +181,7 @@ int RunBatchCommand(const BatchCommand& cmd, const std::string& self_exe) {
       std::printf("%s run %s --out %s/%s --quiet --images %s --set seed=%llu", self_exe.c_str(), r.scenario.c_str(),
                   fs::absolute(out).c_str(), r.id.c_str(), cmd.images.c_str(), static_cast<unsigned long long>(r.seed));
       for (const auto& s : cmd.sets) std::printf(" --set '%s'", s.c_str());
+      for (const auto& s : r.draws) std::printf(" --set '%s'", s.c_str());
       std::printf("\n");
     }
     return 0;
@@ -218,7 +238,7 @@ int RunBatchCommand(const BatchCommand& cmd, const std::string& self_exe) {
       result = m.is_object() && m.contains("result") ? m["result"].get<std::string>() : "crash";
       reason = m.is_object() && m.contains("reason") ? m["reason"].get<std::string>() : "";
       if (m.is_object()) {
-        m["batch"] = {{"repeat", r.repeat}};
+        m["batch"] = {{"repeat", r.repeat}, {"drawn", r.draws}};
         WriteFileAtomic(metrics, m.dump(2) + "\n");
       }
     } else {
@@ -246,6 +266,10 @@ int RunBatchCommand(const BatchCommand& cmd, const std::string& self_exe) {
       std::vector<std::string> args = {self_exe, "run", r.scenario, "--out", dir, "--quiet", "--images", cmd.images,
                                        "--set", "seed=" + std::to_string(r.seed)};
       for (const auto& s : cmd.sets) {
+        args.push_back("--set");
+        args.push_back(s);
+      }
+      for (const auto& s : r.draws) {
         args.push_back("--set");
         args.push_back(s);
       }

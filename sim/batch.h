@@ -30,6 +30,7 @@ struct BatchRun {
   std::string name;      // scenario name
   int repeat = 0;        // repeat index
   uint64_t seed = 0;     // base seed + repeat
+  std::vector<std::string> draws;  // "key=value" drawn from the scenario's vary:, as --set
 };
 
 // Expands inputs and validates every scenario (InputError on bad input).

@@ -244,6 +244,39 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
   LoadNoise(top.Sub("noise"), &s.noise);
   s.events = LoadEvents(top.Raw("events"), path, &overridden);
+  {
+    const YAML::Node v = top.Raw("vary");
+    if (v && !v.IsNull()) {
+      if (!v.IsSequence()) top.Fail("vary", "expected a list of {key, range: [lo, hi]} or {key, choices: [...]}");
+      for (size_t i = 0; i < v.size(); ++i) {
+        YamlMap m(v[i], path, "vary." + std::to_string(i), &overridden);
+        VarySpec spec;
+        spec.key = m.RequireString("key");
+        if (m.Has("range") == m.Has("choices")) m.Fail("", "give exactly one of 'range: [lo, hi]' or 'choices: [...]'");
+        if (m.Has("range")) {
+          const YAML::Node r = v[i]["range"];
+          if (!r.IsSequence() || r.size() != 2) m.Fail("range", "expected [lo, hi]");
+          double lo = 0, hi = 0;
+          if (!YAML::convert<double>::decode(r[0], lo) || !YAML::convert<double>::decode(r[1], hi) ||
+              !std::isfinite(lo) || !std::isfinite(hi) || hi < lo) {
+            m.Fail("range", "expected two finite numbers lo <= hi");
+          }
+          (void)m.Raw("range");
+          spec.range = std::make_pair(lo, hi);
+        } else {
+          const YAML::Node c = m.Raw("choices");
+          if (!c.IsSequence() || c.size() == 0) m.Fail("choices", "expected a non-empty list of values");
+          for (const auto& e : c) {
+            YAML::Emitter out;
+            out << YAML::Flow << e;
+            spec.choices.push_back(out.c_str());
+          }
+        }
+        m.Finish();
+        s.vary.push_back(spec);
+      }
+    }
+  }
   YamlMap metrics = top.Sub("metrics");
   s.metrics.near_miss_m = metrics.GetPositive("near_miss_m", s.metrics.near_miss_m);
   s.metrics.score_perception = metrics.GetBool("score_perception", s.metrics.score_perception);

@@ -75,6 +75,14 @@ struct MetricsConfig {
   bool score_perception = true;    // ground-truth OG, stereo scores (reads depth each frame)
 };
 
+// One Monte Carlo dimension of a batch: each repeat draws key from a uniform range
+// or from a list of choices (a single `saa_sim run` flies the file as written).
+struct VarySpec {
+  std::string key;                   // a scenario key path, as for --set
+  std::optional<std::pair<double, double>> range;  // [lo, hi]
+  std::vector<std::string> choices;  // YAML values, one drawn uniformly
+};
+
 struct Scenario {
   std::string path;        // the scenario file
   std::string name;
@@ -91,6 +99,7 @@ struct Scenario {
   NoiseParams noise;
   std::vector<Event> events;
   MetricsConfig metrics;
+  std::vector<VarySpec> vary;
   double world_radius_m = 200;  // leaving this sphere around the origin is a divergence [m]
   std::vector<std::string> overrides;  // the --set assignments applied
 };

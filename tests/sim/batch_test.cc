@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -148,6 +149,43 @@ TEST_F(Batch, ManifestPrintsOneRunCommandPerRun) {
   EXPECT_NE(text.find("--set seed=40"), std::string::npos);
   EXPECT_NE(text.find("--set seed=41"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "m"));  // nothing ran
+}
+
+TEST_F(Batch, MonteCarloDrawsAreDeterministicRecordedAndInRange) {
+  const std::string mc = Scenario("mc", "duration_s: 0.3\nvary:\n  - {key: start.yaw_deg, range: [-30, 30]}\n"
+                                        "  - {key: mission.cruise_speed_mps, choices: [1.0, 2.5]}\n");
+  auto manifest = [&] {
+    FILE* p = popen((kSim + " batch " + mc + " --repeat 4 --manifest --out " + (dir_ / "m").string()).c_str(), "r");
+    std::string text;
+    char buf[512];
+    while (fgets(buf, sizeof buf, p)) text += buf;
+    pclose(p);
+    return text;
+  };
+  EXPECT_EQ(manifest(), manifest());  // same command, same draws
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(Exec("batch " + mc + " --repeat 4 --out " + out.string()), 0);
+  std::set<std::string> yaws;
+  for (int r = 0; r < 4; ++r) {
+    const nlohmann::json m = Read(out / ("mc_r0" + std::to_string(r)) / "metrics.json");
+    const auto drawn = m["batch"]["drawn"];
+    ASSERT_EQ(drawn.size(), 2u);
+    const std::string yaw = drawn[0].get<std::string>();
+    ASSERT_EQ(yaw.rfind("start.yaw_deg=", 0), 0u);
+    const double v = std::stod(yaw.substr(14));
+    EXPECT_GE(v, -30);
+    EXPECT_LE(v, 30);
+    yaws.insert(yaw);
+    const std::string speed = drawn[1].get<std::string>();
+    EXPECT_TRUE(speed == "mission.cruise_speed_mps=1.0" || speed == "mission.cruise_speed_mps=2.5") << speed;
+  }
+  EXPECT_EQ(yaws.size(), 4u);  // each repeat draws anew
+}
+
+TEST_F(Batch, BadVaryKeyExitsTwo) {
+  const std::string mc = Scenario("mc", "duration_s: 0.3\nvary:\n  - {key: start.colour, range: [0, 1]}\n");
+  EXPECT_EQ(Exec("batch " + mc + " --repeat 2 --out " + (dir_ / "out").string()), 2);
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
 TEST_F(Batch, BadInputExitsTwoBeforeAnyRun) {
