@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/sim/temp_dir.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -32,18 +34,14 @@ Outcome Exec(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-class BadInput : public ::testing::Test {
+class BadInput : public saa::testing::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("saa_bad_input_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    TempDirTest::SetUp();
     out_ = (dir_ / "out").string();
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
-  // A valid scenario with `extra` appended (later keys of the same name are errors in YAML).
+  // Writes a scenario file with this body.
   std::string Scenario(const std::string& body) {
     const std::string path = (dir_ / "s.yaml").string();
     std::ofstream(path) << body;
@@ -62,7 +60,6 @@ class BadInput : public ::testing::Test {
     EXPECT_FALSE(fs::exists(out_)) << "partial output left behind";
   }
 
-  fs::path dir_;
   std::string out_;
 };
 

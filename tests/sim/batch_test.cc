@@ -12,6 +12,8 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+
+#include "tests/sim/temp_dir.h"
 #include <nlohmann/json.hpp>
 
 namespace {
@@ -37,15 +39,12 @@ std::string Text(const fs::path& p) {
   return ss.str();
 }
 
-class Batch : public ::testing::Test {
+class Batch : public saa::testing::TempDirTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("saa_batch_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    TempDirTest::SetUp();
     fs::create_directories(dir_ / "scen");
   }
-  void TearDown() override { fs::remove_all(dir_); }
   // A hover scenario file with extra keys.
   std::string Scenario(const std::string& name, const std::string& extra) {
     const fs::path p = dir_ / "scen" / (name + ".yaml");
@@ -53,7 +52,6 @@ class Batch : public ::testing::Test {
                      << "/models/m100.yaml\nstart: {position: [0, 0, 2]}\nseed: 5\n" << extra;
     return p.string();
   }
-  fs::path dir_;
 };
 
 TEST_F(Batch, CrashIsRecordedAndTheOthersFinish) {

@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "tests/sim/temp_dir.h"
 #include <nlohmann/json.hpp>
 
 namespace {
@@ -31,15 +33,8 @@ nlohmann::json Read(const fs::path& p) {
 
 void Write(const fs::path& p, const nlohmann::json& j) { std::ofstream(p) << j.dump(2); }
 
-class Regress : public ::testing::Test {
+class Regress : public saa::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("saa_regress_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   // A copy of the committed short baseline to tamper with.
   fs::path Copy() {
     const fs::path c = dir_ / "current";
@@ -50,7 +45,6 @@ class Regress : public ::testing::Test {
     return "regress --baseline " + kBaseline.string() + " --current " + current.string() +
            " --tolerances " + kSrc + "/results/tolerances.yaml";
   }
-  fs::path dir_;
 };
 
 TEST_F(Regress, ShortFixedSeedBatchMatchesTheCommittedBaseline) {
