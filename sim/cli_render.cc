@@ -31,12 +31,6 @@ cv::Mat1w DepthMillimetres(const cv::Mat1f& depth_m) {
   return mm;
 }
 
-cv::Mat3b Bgr(const cv::Mat3b& rgb) {
-  cv::Mat3b bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  return bgr;
-}
-
 }  // namespace
 
 int RunRenderCommand(const RenderCommand& cmd) {
@@ -66,8 +60,8 @@ int RunRenderCommand(const RenderCommand& cmd) {
     const RenderedView l = renderer.RenderCamera(b.cam_l, true, true);
     const RenderedView r = renderer.RenderCamera(b.cam_r, true, true);
     const std::string base = cmd.out_dir + "/" + b.rig.name;
-    WriteImage(base + "_l.png", Bgr(l.rgb));
-    WriteImage(base + "_r.png", Bgr(r.rgb));
+    WriteImage(base + "_l.png", RgbToBgr(l.rgb));
+    WriteImage(base + "_r.png", RgbToBgr(r.rgb));
     WriteImage(base + "_l_depth.png", DepthMillimetres(l.depth_m));
     WriteImage(base + "_r_depth.png", DepthMillimetres(r.depth_m));
     const cv::Mat1f ours = matcher.Compute(l.gray, r.gray);

@@ -22,12 +22,6 @@ void AddGeom(mjvScene* scn, int type, const Eigen::Vector3d& size, const Eigen::
   ++scn->ngeom;
 }
 
-cv::Mat3b Bgr(const cv::Mat3b& rgb) {
-  cv::Mat3b bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  return bgr;
-}
-
 void Label(cv::Mat3b& img, const std::string& text) {
   cv::putText(img, text, {6, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
 }
@@ -75,7 +69,7 @@ void Diagnostics::Write(mjData* d, Renderer& renderer, const std::vector<RigBind
   mjvOption grid_opt;
   mjv_defaultOption(&grid_opt);
   for (int g = 0; g < mjNGROUP; ++g) grid_opt.geomgroup[g] = 0;
-  cv::Mat3b grid_view = Bgr(renderer.RenderFree(cam, grid_opt, false).rgb);
+  cv::Mat3b grid_view = RgbToBgr(renderer.RenderFree(cam, grid_opt, false).rgb);
   const char* kind = dec.avoid.kind == avoid::AvoidKind::kAvoid ? "AVOID" : dec.avoid.kind == avoid::AvoidKind::kBrake ? "BRAKE" : "continue";
   char text[160];
   std::snprintf(text, sizeof text, "t=%.2f s  %s  case %d  threats %zu", f.t, kind, dec.avoid.search_case, dec.avoid.threats.size());
@@ -86,7 +80,7 @@ void Diagnostics::Write(mjData* d, Renderer& renderer, const std::vector<RigBind
   mjv_defaultOption(&world_opt);
   for (int g = 0; g < 4; ++g) world_opt.geomgroup[g] = 1;
   renderer.UpdateScene(d);
-  cv::Mat3b world_view = Bgr(renderer.RenderFree(cam, world_opt, false).rgb);
+  cv::Mat3b world_view = RgbToBgr(renderer.RenderFree(cam, world_opt, false).rgb);
   Label(world_view, "chase view");
 
   std::vector<cv::Mat> rows;

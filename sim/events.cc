@@ -37,8 +37,7 @@ std::vector<BoundEvent> BindEvents(const mjModel* m, const std::vector<Event>& e
 
 void EndLift(mjData* d, const BoundEvent& b) { d->xfrc_applied[6 * b.body_id + 2] = 0; }
 
-void ApplyEvent(const mjModel* m, mjData* d, const BoundEvent& b) {
-  (void)m;
+void ApplyEvent(mjData* d, const BoundEvent& b) {
   const Event& e = b.event;
   if (e.kind == Event::Kind::kLaunch && e.lift_s > 0) d->xfrc_applied[6 * b.body_id + 2] = b.weight_n;
   if (b.qpos_adr >= 0) {

@@ -40,7 +40,7 @@ std::vector<BoundEvent> BindEvents(const mjModel* m, const std::vector<Event>& e
 // Applies e to d (positions and velocities; call mj_forward after if needed). A launch
 // with lift_s > 0 also sets an upward applied force equal to the body's weight;
 // EndLift removes it.
-void ApplyEvent(const mjModel* m, mjData* d, const BoundEvent& e);
+void ApplyEvent(mjData* d, const BoundEvent& e);
 void EndLift(mjData* d, const BoundEvent& e);
 
 }  // namespace saa::sim

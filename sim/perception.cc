@@ -39,24 +39,29 @@ std::vector<int> OccupiedCells(const std::vector<Eigen::Vector3d>& pts, double g
   return grid::BuildOccupancyGrid(pts, ground_z_G, p).roi_occupied;
 }
 
-// How many of `cells` have a cell of `other` within one cell (Chebyshev distance 1).
-int MatchedWithinOne(const std::vector<int>& cells, const std::vector<int>& other, const grid::GridLayout& L) {
-  const std::set<int> set(other.begin(), other.end());
-  int n = 0;
+// ROI cells within one cell (Chebyshev distance 1) of any of `cells`, as a mask
+// over the ROI's linear indices.
+std::vector<char> WithinOneOf(const std::vector<int>& cells, const grid::GridLayout& L) {
+  std::vector<char> mask(L.roi_cells(), 0);
   for (int c : cells) {
     const Eigen::Vector3i ijk = L.RoiIjk(c);
-    bool hit = false;
-    for (int dz = -1; dz <= 1 && !hit; ++dz) {
-      for (int dy = -1; dy <= 1 && !hit; ++dy) {
-        for (int dx = -1; dx <= 1 && !hit; ++dx) {
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
           const Eigen::Vector3i q = ijk + Eigen::Vector3i(dx, dy, dz);
-          if ((q.array() < 0).any() || (q.array() >= L.roi_dims.array()).any()) continue;
-          hit = set.count(L.RoiIndex(q)) > 0;
+          if ((q.array() >= 0).all() && (q.array() < L.roi_dims.array()).all()) mask[L.RoiIndex(q)] = 1;
         }
       }
     }
-    n += hit;
   }
+  return mask;
+}
+
+// How many of `cells` have a cell of `other` within one cell.
+int MatchedWithinOne(const std::vector<int>& cells, const std::vector<int>& other, const grid::GridLayout& L) {
+  const std::vector<char> near = WithinOneOf(other, L);
+  int n = 0;
+  for (int c : cells) n += near[c];
   return n;
 }
 
@@ -197,8 +202,9 @@ PerceptionFrame Perception::Process(mjData* d, const Eigen::Matrix3d& R_WB, cons
     // Within one cell, as the OG scores: a real object's edge cell whose count
     // crosses the threshold in one pass and not the other is not noise.
     const std::set<int> probable_set(probable_cells.begin(), probable_cells.end());
+    const std::vector<char> near_clean = WithinOneOf(clean_cells, L);
     for (int c : dec.grid.grid.roi_occupied) {
-      if (MatchedWithinOne({c}, clean_cells, L)) continue;
+      if (near_clean[c]) continue;
       ++f.noise_cells;
       f.noise_rejected += probable_set.count(c) == 0;
     }

@@ -27,14 +27,13 @@ using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
 // The vehicle's CoM state from MuJoCo. Free-joint qvel is the origin's linear
 // velocity in W and the angular velocity in B.
-control::BodyState ReadState(const mjModel* m, const mjData* d, const Vehicle& v) {
+control::BodyState ReadState(const mjData* d, const Vehicle& v) {
   control::BodyState s;
   s.R_WB = Eigen::Map<const RowMat3>(d->xmat + 9 * v.body_id);
   s.p_WB = Eigen::Vector3d(d->subtree_com + 3 * v.body_id);
   s.w_WB_B = Eigen::Vector3d(d->qvel + v.qvel_adr + 3);
   const Eigen::Vector3d p_BoCom_W = s.p_WB - Eigen::Vector3d(d->xpos + 3 * v.body_id);
   s.v_WB_W = Eigen::Vector3d(d->qvel + v.qvel_adr) + (s.R_WB * s.w_WB_B).cross(p_BoCom_W);
-  (void)m;
   return s;
 }
 
@@ -169,7 +168,7 @@ RunResult Simulation::Run(const RunOptions& opt) {
     const double t = d->time;
     while (next_event < timeline.size() && timeline[next_event].event.t <= t + 0.5 * dt) {
       const BoundEvent& e = timeline[next_event++];
-      ApplyEvent(m, d, e);
+      ApplyEvent(d, e);
       if (e.event.kind == Event::Kind::kLaunch && e.event.lift_s > 0) lifts.emplace_back(t + e.event.lift_s, &e);
       mj_forward(m, d);
     }
@@ -182,7 +181,7 @@ RunResult Simulation::Run(const RunOptions& opt) {
       }
     }
     if (k % steps_per_control == 0) {
-      const control::BodyState state = ReadState(m, d, vehicle_);
+      const control::BodyState state = ReadState(d, vehicle_);
       const double yaw = std::atan2(state.R_WB(1, 0), state.R_WB(0, 0));
       // Decisions whose latency has passed change the reference.
       while (!pending.empty() && pending.front().first <= t + 0.5 * dt) {

@@ -23,6 +23,12 @@ cv::Mat1b ReadGray(const std::string& path, const std::string& what) {
   return img;
 }
 
+cv::Mat3b RgbToBgr(const cv::Mat3b& rgb) {
+  cv::Mat3b bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
 void WriteImage(const std::string& path, const cv::Mat& image) {
   std::vector<uchar> buf;
   const auto dot = path.rfind('.');

@@ -29,6 +29,9 @@ cv::Mat3b StereoPanel(const cv::Mat1b& left, const cv::Mat1f& ours, const cv::Ma
 // ASCII PLY of points [m].
 void WritePly(const std::string& path, const std::vector<Eigen::Vector3d>& points);
 
+// The renderer's R, G, B channel order as OpenCV's B, G, R (for imwrite).
+cv::Mat3b RgbToBgr(const cv::Mat3b& rgb);
+
 // Writes an image atomically (encoded in memory, then WriteFileAtomic).
 void WriteImage(const std::string& path, const cv::Mat& image);
 

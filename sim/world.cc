@@ -1,7 +1,6 @@
 #include "sim/world.h"
 
 #include <cmath>
-#include <cstring>
 
 #include "sim/errors.h"
 
@@ -12,24 +11,12 @@ ModelPtr LoadComposedModel(const std::string& world_path, const std::string& veh
   // document lives in a VFS with no directory, so absolute include paths work.
   const std::string xml = "<mujoco model=\"scenario\"><include file=\"" + world_path +
                           "\"/><include file=\"" + vehicle_model_path + "\"/></mujoco>";
-  mjVFS vfs;
-  mj_defaultVFS(&vfs);
-  const char* kName = "scenario_composed.xml";
-  if (mj_makeEmptyFileVFS(&vfs, kName, static_cast<int>(xml.size())) != 0) {
-    throw InputError("cannot allocate the composed model");
-  }
-  std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, kName)], xml.data(), xml.size());
-  char error[1024] = "";
-  mjModel* m = mj_loadXML(kName, &vfs, error, sizeof(error));
-  mj_deleteVFS(&vfs);
+  std::string error;
+  ModelPtr m = CompileMjcf(xml, &error);
   if (!m) {
-    std::string msg(error);
-    for (char& c : msg) {
-      if (c == '\n') c = ' ';
-    }
-    throw InputError(world_path + " + " + vehicle_model_path + ": MuJoCo cannot compile the model: " + msg);
+    throw InputError(world_path + " + " + vehicle_model_path + ": MuJoCo cannot compile the model: " + error);
   }
-  return ModelPtr(m);
+  return m;
 }
 
 Vehicle BindVehicle(const mjModel* m, const VehicleConfig& config) {

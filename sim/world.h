@@ -10,18 +10,11 @@
 
 #include "core/control/lee_controller.h"
 #include "core/control/mixer.h"
+#include "sim/mujoco_model.h"
 #include "sim/scenario.h"
 
 namespace saa::sim {
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
 // Compiles world + vehicle into one model (both MJCF files are included into a
 // composed document; their own relative file references are not supported, so

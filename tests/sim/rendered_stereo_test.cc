@@ -1,7 +1,6 @@
 // The census matcher on rendered pairs: a textured wall facing a stereo rig at a
 // known distance must come out at f b / Z, and the textureless sky must be invalid.
 #include <cmath>
-#include <cstring>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -10,7 +9,7 @@
 #include "core/stereo/disparity.h"
 #include "sim/render/renderer.h"
 #include "sim/render/rig_discovery.h"
-#include "sim/world.h"
+#include "tests/sim/render/test_models.h"
 
 namespace saa::sim {
 namespace {
@@ -36,26 +35,13 @@ std::string Model(double wall_x) {
 </mujoco>)";
 }
 
-ModelPtr Compile(const std::string& xml) {
-  mjVFS vfs;
-  mj_defaultVFS(&vfs);
-  mj_makeEmptyFileVFS(&vfs, "m.xml", static_cast<int>(xml.size()));
-  std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, "m.xml")], xml.data(), xml.size());
-  char err[512] = "";
-  mjModel* m = mj_loadXML("m.xml", &vfs, err, sizeof(err));
-  mj_deleteVFS(&vfs);
-  EXPECT_NE(m, nullptr) << err;
-  return ModelPtr(m);
-}
 
 class RenderedWall : public ::testing::TestWithParam<double> {};
 
 TEST_P(RenderedWall, DisparityMatchesFocalTimesBaselineOverDepth) {
   const double Z = GetParam();
-  ModelPtr m = Compile(Model(Z));
-  ASSERT_TRUE(m);
-  DataPtr d(mj_makeData(m.get()));
-  mj_forward(m.get(), d.get());
+  const ModelPtr m = testing::LoadModel(Model(Z));
+  const DataPtr d = testing::MakeData(m.get());
   Renderer r(m.get());
   const auto rigs = DiscoverRigs(m.get(), mj_name2id(m.get(), mjOBJ_BODY, "rig"), r.width(), r.height());
   ASSERT_EQ(rigs.size(), 1u);
