@@ -192,6 +192,12 @@ std::vector<std::string> RunArgs(const BatchCommand& cmd, const BatchRun& r, con
   return args;
 }
 
+// Whether a run's exit code means it wrote its own metrics.json: a result (0, 1, 3),
+// or stopped by SIGTERM/SIGINT and marked interrupted (128 + the signal).
+bool RecordedItself(int code) {
+  return code == 0 || code == 1 || code == 3 || code == 128 + SIGTERM || code == 128 + SIGINT;
+}
+
 // Whether --resume runs this folder's run again: its metrics.json says interrupted
 // (stopped, not a result), or has a result named by --retry; unreadable is a crash.
 bool Rerun(const fs::path& metrics, const std::vector<std::string>& retry) {
@@ -391,7 +397,7 @@ int RunBatchCommand(const BatchCommand& cmd, const std::string& self_exe) {
     } else if (WIFSIGNALED(status)) {
       reason = "killed by signal " + std::to_string(WTERMSIG(status));
       record_crash(r, reason);
-    } else if (WIFEXITED(status) && WEXITSTATUS(status) <= 3 && WEXITSTATUS(status) != 2 && fs::exists(metrics)) {
+    } else if (WIFEXITED(status) && RecordedItself(WEXITSTATUS(status)) && fs::exists(metrics)) {
       // The run recorded its own place in the batch (--batch-repeat, --draw).
       std::ifstream in(metrics);
       const nlohmann::json m = nlohmann::json::parse(in, nullptr, false);

@@ -123,7 +123,8 @@ std::vector<CampaignRun> LoadCampaignRuns(const std::string& dir) {
     const bool twin = batch.is_object() && batch.value("twin", false);
     r.saa = m.contains("saa_enabled") && m["saa_enabled"].is_boolean() ? (m["saa_enabled"].get<bool>() ? "on" : "off")
                                                                        : (twin ? "off" : "on");
-    r.crash = m.value("result", std::string()) == "crash";
+    const std::string result = m.value("result", std::string());
+    r.crash = result == "crash" || result == "interrupted";  // no result: counted apart, like a crash
     r.collided = m.value("collided", false) == true;
     const double near_m =
         m.contains("near_miss_m") && m["near_miss_m"].is_number() ? m["near_miss_m"].get<double>() : 0.5;

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
+#include <cstring>
+#include <iomanip>
+#include <sstream>
 
 #include "core/geometry/frames.h"
 #include "sim/exploration.h"
@@ -17,16 +21,42 @@ std::string GeomName(const mjModel* m, int g) {
   return n ? n : "geom" + std::to_string(g);
 }
 
+std::string TrajectoryHeader(size_t n_rotors) {
+  std::string h =
+      "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,roll_deg,pitch_deg,yaw_deg,"
+      "ref_px,ref_py,ref_pz,ref_vx,ref_vy,ref_vz,ref_yaw_deg";
+  for (size_t i = 1; i <= n_rotors; ++i) h += ",f" + std::to_string(i);
+  return h + "\n";
+}
+
+std::string TrajectoryRow(const TrajectorySample& r) {
+  std::ostringstream csv;
+  csv << std::setprecision(7);
+  const Eigen::Vector3d rpy = geometry::RollPitchYaw(r.q_WB.toRotationMatrix());
+  csv << r.t;
+  for (const auto* v : {&r.p_W, &r.v_W}) csv << ',' << v->x() << ',' << v->y() << ',' << v->z();
+  csv << ',' << r.q_WB.w() << ',' << r.q_WB.x() << ',' << r.q_WB.y() << ',' << r.q_WB.z();
+  csv << ',' << r.w_B.x() << ',' << r.w_B.y() << ',' << r.w_B.z();
+  csv << ',' << rpy(0) * kRad2Deg << ',' << rpy(1) * kRad2Deg << ',' << rpy(2) * kRad2Deg;
+  for (const auto* v : {&r.p_ref_W, &r.v_ref_W}) csv << ',' << v->x() << ',' << v->y() << ',' << v->z();
+  csv << ',' << r.yaw_ref * kRad2Deg;
+  for (long i = 0; i < r.thrust_N.size(); ++i) csv << ',' << r.thrust_N(i);
+  csv << '\n';
+  return csv.str();
+}
+
 }  // namespace
 
 Recorder::Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc, const GroundTruth& truth,
-                   const mjData* d)
+                   const mjData* d, RunLogs* logs)
     : m_(m),
       vehicle_(vehicle),
       sc_(sc),
       truth_(truth),
-      saa_metrics_(sc.metrics.near_miss_m, sc.saa.params.avoid.bubble_radius_m),
+      logs_(logs),
+      saa_metrics_(sc.metrics.near_miss_m, sc.saa.params.avoid.bubble_radius_m, &logs->clearance(), &logs->decisions()),
       obstacles_(nlohmann::json::array()) {
+  logs_->trajectory().Append(TrajectoryHeader(vehicle.rotors.size()));
   for (const ObstacleInfo& o : truth.Obstacles(d)) {
     // Moving: the geom hangs on a body with joints or a mocap body (events move those),
     // so pos and rot, taken here before the first step, are only where it starts.
@@ -69,7 +99,9 @@ void Recorder::ControlStep(const mjData* d, double t, double dt, const control::
   row.v_ref_W = ref.v_W;
   row.yaw_ref = ref.yaw;
   row.thrust_N = thrust_N;
-  trajectory_.push_back(row);
+  logs_->trajectory().Append(TrajectoryRow(row));
+  if (!logs_->trajectory().streamed()) trajectory_.push_back(row);
+  if (sc_.explore.enabled) flown_W.push_back(s.p_WB);
 }
 
 void Recorder::PhysicsStep(const mjData* d) {
@@ -116,7 +148,8 @@ std::vector<std::string> Recorder::FailedCriteria(const nlohmann::json& j) const
   return failed;
 }
 
-RunResult Recorder::Finish(const mjData* d, const std::string& crash, double wall_s, const Exploration* exploration) {
+RunResult Recorder::Finish(const mjData* d, const std::string& crash, int stop_signal, double wall_s,
+                          const Exploration* exploration) {
   RunResult res;
   const double sim_s = d->time;
   nlohmann::json& j = res.metrics;
@@ -146,18 +179,15 @@ RunResult Recorder::Finish(const mjData* d, const std::string& crash, double wal
   j["saa_enabled"] = sc_.saa.enabled;
   if (sc_.encounter.enabled()) j["encounter"] = sc_.encounter.record;
   saa_metrics_.Write(j, sc_.saa.enabled);
-  res.clearance_csv = saa_metrics_.ClearanceCsv();
-  res.decisions_csv = saa_metrics_.DecisionsCsv();
   res.obstacles = std::move(obstacles_);
   res.trajectory = std::move(trajectory_);
-  if (exploration) {
-    std::vector<Eigen::Vector3d> flown;
-    for (const auto& row : res.trajectory) flown.push_back(row.p_W);
-    exploration->Finish(d, flown, &j, &res.files);
-  }
+  if (exploration) exploration->Finish(d, flown_W, &j, &res.files);
   if (!crash.empty()) {
     res.outcome = Outcome::kCrash;
     res.reason = crash + " at t=" + std::to_string(sim_s) + " s";
+  } else if (stop_signal) {
+    res.outcome = Outcome::kInterrupted;  // what was flown, not a result: --resume runs it again
+    res.reason = std::string("interrupted by SIG") + sigabbrev_np(stop_signal) + " at t=" + std::to_string(sim_s) + " s";
   } else {
     const std::vector<std::string> failed = FailedCriteria(j);
     res.outcome = failed.empty() ? Outcome::kPass : Outcome::kFail;

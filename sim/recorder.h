@@ -13,6 +13,7 @@
 
 #include "core/guidance/guidance.h"
 #include "sim/ground_truth.h"
+#include "sim/run_logs.h"
 #include "sim/runner.h"
 #include "sim/saa_metrics.h"
 #include "sim/scenario.h"
@@ -24,8 +25,10 @@ class Exploration;
 
 class Recorder {
  public:
-  // d: the state at the start (obstacles.json records the obstacles' start poses).
-  Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc, const GroundTruth& truth, const mjData* d);
+  // d: the state at the start (obstacles.json records the obstacles' start poses);
+  // logs: where the CSV rows go as the run goes.
+  Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc, const GroundTruth& truth, const mjData* d,
+           RunLogs* logs);
 
   SaaMetrics& saa_metrics() { return saa_metrics_; }
 
@@ -37,9 +40,11 @@ class Recorder {
   // After a physics step: contacts between the vehicle and anything else that began in it.
   void PhysicsStep(const mjData* d);
 
-  // Metrics, logs and the verdict, moved out of the recorder (call once). crash: why the physics diverged ("" if it did not);
-  // wall_s: the run's wall time [s]; exploration: its metrics and files, or nullptr.
-  RunResult Finish(const mjData* d, const std::string& crash, double wall_s, const Exploration* exploration);
+  // Metrics and the verdict, moved out of the recorder (call once). crash: why the physics diverged ("" if it did not);
+  // stop_signal: the signal that stopped the run early (0: none), which makes it
+  // `interrupted`; wall_s: the run's wall time [s]; exploration: its metrics and files, or nullptr.
+  RunResult Finish(const mjData* d, const std::string& crash, int stop_signal, double wall_s,
+                   const Exploration* exploration);
 
  private:
   struct Contact {
@@ -52,9 +57,11 @@ class Recorder {
   const Vehicle& vehicle_;
   const Scenario& sc_;
   const GroundTruth& truth_;
+  RunLogs* logs_;
   SaaMetrics saa_metrics_;
   nlohmann::json obstacles_;                // obstacles.json
-  std::vector<TrajectorySample> trajectory_;  // at log_hz
+  std::vector<TrajectorySample> trajectory_;  // at log_hz, kept only when the logs are in memory
+  std::vector<Eigen::Vector3d> flown_W;      // CoM positions at log_hz [m], kept only for exploration
   std::vector<Contact> collisions_, ground_contacts_;
   std::set<std::pair<int, int>> touching_;  // vehicle/other geom pairs in contact after the last step
   double sq_err_sum_ = 0, max_tilt_ = 0;    // [m^2], [rad]

@@ -7,7 +7,6 @@
 #include <iomanip>
 #include <sstream>
 
-#include "core/geometry/frames.h"
 #include "core/guidance/mission.h"
 #include "core/util/stopwatch.h"
 #include "sim/encounter.h"
@@ -17,12 +16,11 @@
 #include "sim/perception.h"
 #include "sim/recorder.h"
 #include "sim/schedule.h"
+#include "sim/stop_signal.h"
 #include "sim/sense_avoid.h"
 
 namespace saa::sim {
 namespace {
-
-constexpr double kRad2Deg = 180.0 / M_PI;
 
 using RowMat3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
@@ -72,9 +70,23 @@ guidance::Guidance& FlownGuidance(Exploration* exploration, guidance::MissionGui
 
 }  // namespace
 
-int ExitCode(Outcome o) { return o == Outcome::kPass ? 0 : o == Outcome::kFail ? 1 : 3; }
+int ExitCode(Outcome o, int stop_signal) {
+  switch (o) {
+    case Outcome::kPass: return 0;
+    case Outcome::kFail: return 1;
+    case Outcome::kCrash: return 3;
+    case Outcome::kInterrupted: return 128 + stop_signal;
+  }
+  return 3;
+}
 const char* OutcomeName(Outcome o) {
-  return o == Outcome::kPass ? "pass" : o == Outcome::kFail ? "fail" : "crash";
+  switch (o) {
+    case Outcome::kPass: return "pass";
+    case Outcome::kFail: return "fail";
+    case Outcome::kCrash: return "crash";
+    case Outcome::kInterrupted: return "interrupted";
+  }
+  return "crash";
 }
 
 Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
@@ -136,7 +148,8 @@ RunResult Simulation::Run(const RunOptions& opt) {
 
   EventTimeline timeline(events_);
   FlightStack flight(vehicle_, sc.gains, dt);
-  Recorder recorder(m, vehicle_, sc, *ground_truth_, d);
+  RunLogs none("", "");  // when the caller wants no logs
+  Recorder recorder(m, vehicle_, sc, *ground_truth_, d, opt.logs ? opt.logs : &none);
   std::unique_ptr<SenseAvoid> saa;
   if (sc.saa.enabled) saa = std::make_unique<SenseAvoid>(m, vehicle_, sc, opt, &recorder.saa_metrics());
   std::unique_ptr<Exploration> exploration;
@@ -146,7 +159,8 @@ RunResult Simulation::Run(const RunOptions& opt) {
   guidance::Guidance& guide = FlownGuidance(exploration.get(), mission);
 
   std::string crash;
-  for (long k = 0; k < schedule.steps() && crash.empty(); ++k) {
+  int stop = 0;  // the signal that asked the run to stop early
+  for (long k = 0; k < schedule.steps() && crash.empty() && !(stop = StopSignal()); ++k) {
     const double t = d->time;
     timeline.Advance(m, d, t, dt);
     if (schedule.control(k)) {
@@ -167,33 +181,12 @@ RunResult Simulation::Run(const RunOptions& opt) {
     recorder.PhysicsStep(d);
     crash = Divergence(m, d, vehicle_, sc.world_radius_m);
   }
-  return recorder.Finish(d, crash, wall.s(), exploration.get());
+  return recorder.Finish(d, crash, stop, wall.s(), exploration.get());
 }
 
-void WriteRunOutputs(const RunResult& result, const std::string& dir) {
+void WriteRunOutputs(const RunResult& result, RunLogs* logs, const std::string& dir) {
   std::filesystem::create_directories(dir);
-  std::ostringstream csv;
-  csv << "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz,wx,wy,wz,roll_deg,pitch_deg,yaw_deg,"
-         "ref_px,ref_py,ref_pz,ref_vx,ref_vy,ref_vz,ref_yaw_deg";
-  const long n_rotors = result.trajectory.empty() ? 4 : result.trajectory.front().thrust_N.size();
-  for (long i = 1; i <= n_rotors; ++i) csv << ",f" << i;
-  csv << '\n';
-  csv << std::setprecision(7);
-  for (const auto& r : result.trajectory) {
-    const Eigen::Vector3d rpy = geometry::RollPitchYaw(r.q_WB.toRotationMatrix());
-    csv << r.t;
-    for (const auto* v : {&r.p_W, &r.v_W}) csv << ',' << v->x() << ',' << v->y() << ',' << v->z();
-    csv << ',' << r.q_WB.w() << ',' << r.q_WB.x() << ',' << r.q_WB.y() << ',' << r.q_WB.z();
-    csv << ',' << r.w_B.x() << ',' << r.w_B.y() << ',' << r.w_B.z();
-    csv << ',' << rpy(0) * kRad2Deg << ',' << rpy(1) * kRad2Deg << ',' << rpy(2) * kRad2Deg;
-    for (const auto* v : {&r.p_ref_W, &r.v_ref_W}) csv << ',' << v->x() << ',' << v->y() << ',' << v->z();
-    csv << ',' << r.yaw_ref * kRad2Deg;
-    for (long i = 0; i < r.thrust_N.size(); ++i) csv << ',' << r.thrust_N(i);
-    csv << '\n';
-  }
-  WriteFileAtomic(dir + "/trajectory.csv", csv.str());
-  WriteFileAtomic(dir + "/clearance.csv", result.clearance_csv);
-  if (!result.decisions_csv.empty()) WriteFileAtomic(dir + "/decisions.csv", result.decisions_csv);
+  logs->Commit();
   for (const auto& [name, bytes] : result.files) WriteFileAtomic(dir + "/" + name, bytes);
   WriteFileAtomic(dir + "/obstacles.json", result.obstacles.dump(2) + "\n");
   WriteFileAtomic(dir + "/metrics.json", result.metrics.dump(2) + "\n");

@@ -14,6 +14,7 @@
 #include "sim/events.h"
 #include "sim/exploration.h"
 #include "sim/ground_truth.h"
+#include "sim/run_logs.h"
 #include "sim/scenario.h"
 #include "sim/world.h"
 
@@ -35,15 +36,14 @@ struct ContactEvent {
   std::string vehicle_geom, other_geom;
 };
 
-enum class Outcome { kPass, kFail, kCrash };
+// kInterrupted: stopped by SIGTERM or SIGINT before its end; not a result.
+enum class Outcome { kPass, kFail, kCrash, kInterrupted };
 
 struct RunResult {
   Outcome outcome = Outcome::kPass;
   std::string reason;                       // why it failed or crashed ("" on pass)
   nlohmann::json metrics;                   // metrics.json
-  std::vector<TrajectorySample> trajectory; // at log_hz
-  std::string clearance_csv;                // clearance.csv: ground-truth clearance at log_hz
-  std::string decisions_csv;                // decisions.csv: one row per perception frame
+  std::vector<TrajectorySample> trajectory; // at log_hz; empty when the logs were streamed to a folder
   nlohmann::json obstacles;                 // obstacles.json: the world's collision geoms
   std::vector<std::pair<std::string, std::string>> files;  // further outputs (name, bytes): exploration's maps
 };
@@ -55,10 +55,12 @@ struct RunOptions {
   double stop_time_s = -1;       // stop early (< 0: run to duration_s)
   std::string images_dir;        // where diagnostic images go
   ImageMode images = ImageMode::kNone;
+  RunLogs* logs = nullptr;       // where trajectory/clearance/decisions.csv go as the run goes (null: none)
 };
 
-// 0 pass, 1 fail, 3 crash (2 is bad input, raised before a run starts).
-int ExitCode(Outcome o);
+// 0 pass, 1 fail, 3 crash (2 is bad input, raised before a run starts); an
+// interrupted run exits 128 + the signal, as a process killed by it would.
+int ExitCode(Outcome o, int stop_signal = 0);
 const char* OutcomeName(Outcome o);
 
 class Simulation {
@@ -86,7 +88,8 @@ class Simulation {
   std::unique_ptr<ExplorationTruth> exploration_truth_;  // exploration mode's bound camera and ground truth
 };
 
-// Writes DIR/trajectory.csv and DIR/metrics.json (each atomically; metrics last).
-void WriteRunOutputs(const RunResult& result, const std::string& dir);
+// Commits the streamed logs, then writes DIR's other outputs and metrics.json last
+// (each atomically), so a folder with metrics.json is complete.
+void WriteRunOutputs(const RunResult& result, RunLogs* logs, const std::string& dir);
 
 }  // namespace saa::sim

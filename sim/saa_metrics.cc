@@ -20,6 +20,15 @@ const char* KindName(avoid::AvoidKind k) {
 
 }  // namespace
 
+SaaMetrics::SaaMetrics(double near_miss_m, double bubble_radius_m, CsvLog* clearance, CsvLog* decisions)
+    : near_miss_m_(near_miss_m), bubble_m_(bubble_radius_m), clearance_csv_(clearance), decisions_csv_(decisions) {
+  clearance_csv_->Append("t,clearance_m,nearest_geom,com_to_obstacle_m,ground_m\n");
+  decisions_csv_->Append(
+      "t,dropped,points,objects,cc_removed,probable,improbable,threats,decision,case,radius_m,"
+      "setpoint_x,setpoint_y,setpoint_z,sigma_m,noise_cells,noise_rejected,census_ms,match_ms,og_ms,"
+      "cc_ms,temporal_ms,avoid_ms,render_ms\n");
+}
+
 void SaaMetrics::AddClearance(double t, double dt, const Clearance& c, double com_distance_m,
                               const std::string& nearest, bool log_row) {
   min_clearance_ = std::min(min_clearance_, c.obstacle_m);
@@ -32,7 +41,7 @@ void SaaMetrics::AddClearance(double t, double dt, const Clearance& c, double co
   if (log_row) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "%.3f,%.4f,%s,%.4f,%.4f\n", t, c.obstacle_m, nearest.c_str(), com_distance_m, c.ground_m);
-    clearance_csv_ += buf;
+    clearance_csv_->Append(buf);
   }
 }
 
@@ -52,7 +61,7 @@ void SaaMetrics::AddFrame(const PerceptionFrame& f) {
   if (f.dropped) {
     ++dropped_;
     std::snprintf(buf, sizeof buf, "%.3f,1,,,,,,,,,,,,,,,,,,,,,,\n", f.t);
-    decisions_csv_ += buf;
+    decisions_csv_->Append(buf);
     return;
   }
   const Decision& d = f.decision;
@@ -84,7 +93,7 @@ void SaaMetrics::AddFrame(const PerceptionFrame& f) {
                 d.setpoint_W.x(), d.setpoint_W.y(), d.setpoint_W.z(), d.temporal.sigma_m, f.noise_cells,
                 f.noise_rejected, d.times.census_ms, d.times.match_ms, d.times.og_ms, d.times.cc_ms,
                 d.times.temporal_ms, d.times.avoid_ms, f.render_ms);
-  decisions_csv_ += buf;
+  decisions_csv_->Append(buf);
 }
 
 void SaaMetrics::Write(nlohmann::json& j, bool saa_enabled) const {

@@ -9,12 +9,14 @@
 
 #include "sim/ground_truth.h"
 #include "sim/perception.h"
+#include "sim/run_logs.h"
 
 namespace saa::sim {
 
 class SaaMetrics {
  public:
-  SaaMetrics(double near_miss_m, double bubble_radius_m) : near_miss_m_(near_miss_m), bubble_m_(bubble_radius_m) {}
+  // clearance, decisions: where the rows of clearance.csv and decisions.csv go.
+  SaaMetrics(double near_miss_m, double bubble_radius_m, CsvLog* clearance, CsvLog* decisions);
 
   // One control step of ground truth: obstacle clearance, and the distance from the
   // CoM to the nearest obstacle surface (inside the bubble when < s). dt is the step.
@@ -26,11 +28,10 @@ class SaaMetrics {
 
   // Adds the metrics to j (timings under "timing_ms": p50/p95 per stage).
   void Write(nlohmann::json& j, bool saa_enabled) const;
-  std::string ClearanceCsv() const { return clearance_csv_; }
-  std::string DecisionsCsv() const { return decisions_csv_; }
 
  private:
   double near_miss_m_, bubble_m_;
+  CsvLog *clearance_csv_, *decisions_csv_;
   double min_clearance_ = INFINITY, min_ground_ = INFINITY;
   int near_miss_count_ = 0;
   bool in_near_miss_ = false;
@@ -42,11 +43,6 @@ class SaaMetrics {
   double bad1_sum_ = 0, density_sum_ = 0;
   int scored_ = 0;
   std::vector<double> census_, match_, og_, cc_, temporal_, avoid_, render_;  // [ms] per frame
-  std::string clearance_csv_ = "t,clearance_m,nearest_geom,com_to_obstacle_m,ground_m\n";
-  std::string decisions_csv_ =
-      "t,dropped,points,objects,cc_removed,probable,improbable,threats,decision,case,radius_m,"
-      "setpoint_x,setpoint_y,setpoint_z,sigma_m,noise_cells,noise_rejected,census_ms,match_ms,og_ms,"
-      "cc_ms,temporal_ms,avoid_ms,render_ms\n";
 };
 
 }  // namespace saa::sim

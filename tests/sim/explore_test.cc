@@ -25,7 +25,10 @@ class ExploreShort : public saa::testing::TempDirTest {};
 
 TEST_F(ExploreShort, MapsTheTownWithoutCollisionAndWritesAMapOctoMapReads) {
   Simulation sim(LoadScenario(kSrc + "/scenarios/explore_city.yaml", kShort));
-  const RunResult r = sim.Run();
+  RunLogs logs(dir_.string(), "--out");
+  RunOptions opt;
+  opt.logs = &logs;
+  const RunResult r = sim.Run(opt);
   ASSERT_NE(r.outcome, Outcome::kCrash) << r.reason;
   const nlohmann::json& m = r.metrics;
   EXPECT_FALSE(m["collided"].get<bool>()) << m["collisions"].dump();
@@ -33,7 +36,7 @@ TEST_F(ExploreShort, MapsTheTownWithoutCollisionAndWritesAMapOctoMapReads) {
   EXPECT_GT(m["explored_fraction"].get<double>(), kMinExplored) << m["exploration"].dump();
   EXPECT_GE(m["exploration"]["replans_total"].get<int>(), 2);
 
-  WriteRunOutputs(r, dir_.string());
+  WriteRunOutputs(r, &logs, dir_.string());
   for (const char* f : {"map.bt", "map2d.png", "map3d_top.png", "explored.csv", "metrics.json"}) {
     EXPECT_TRUE(std::filesystem::exists(dir_ / f)) << f;
   }

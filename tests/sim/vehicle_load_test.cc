@@ -122,9 +122,11 @@ TEST(Hexacopter, RecoversFrom150DegreesOfRoll) {
 
 TEST(Hexacopter, WritesOneThrustColumnPerRotor) {
   Simulation sim(LoadScenario(kSrc + "/scenarios/hover.yaml", {"vehicle=" + kHexa, "duration_s=0.05"}));
-  const RunResult r = sim.Run();
   const fs::path dir = fs::temp_directory_path() / ("saa_hexa_csv_" + std::to_string(::getpid()));
-  WriteRunOutputs(r, dir.string());
+  RunLogs logs(dir.string(), "--out");
+  RunOptions opt;
+  opt.logs = &logs;
+  WriteRunOutputs(sim.Run(opt), &logs, dir.string());
   const std::string csv = ReadFile((dir / "trajectory.csv").string());
   fs::remove_all(dir);
   const std::string header = csv.substr(0, csv.find('\n'));
