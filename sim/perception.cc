@@ -58,23 +58,13 @@ void Perception::RecordState(const mjData* d) {
   while (static_cast<int>(history_.size()) > k) history_.pop_front();
 }
 
-std::vector<StereoImages> Perception::RenderPairs(mjData* d, bool want_depth, std::vector<cv::Mat1f>* depths,
-                                                  std::vector<cv::Mat1b>* right_now) {
+std::vector<StereoImages> Perception::RenderPairs(mjData* d) {
   std::vector<StereoImages> pairs(rigs_.size());
   renderer_.UpdateScene(d);
   const bool desync = sc_.noise.right_offset_steps > 0 && !history_.empty();
   for (size_t i = 0; i < rigs_.size(); ++i) {
-    RenderedView l = renderer_.RenderCamera(rigs_[i].cam_l, false, want_depth);
-    pairs[i].left = l.gray;
-    if (want_depth) depths->push_back(l.depth_m);
-    if (!desync || right_now) {
-      cv::Mat1b r = renderer_.RenderCamera(rigs_[i].cam_r, false, false).gray;
-      if (desync) {
-        right_now->push_back(r);
-      } else {
-        pairs[i].right = r;
-      }
-    }
+    pairs[i].left = renderer_.RenderCamera(rigs_[i].cam_l, false, false).gray;
+    if (!desync) pairs[i].right = renderer_.RenderCamera(rigs_[i].cam_r, false, false).gray;
   }
   if (desync) {
     // The right cameras' shutters lag by right_offset_steps physics steps.
@@ -90,6 +80,19 @@ std::vector<StereoImages> Perception::RenderPairs(mjData* d, bool want_depth, st
   return pairs;
 }
 
+void Perception::RenderTruth(mjData* d, const std::vector<StereoImages>& pairs, bool shadow, FrameTruth* truth) {
+  const bool desync = sc_.noise.right_offset_steps > 0 && !history_.empty();
+  renderer_.UpdateScene(d);  // a desynchronised frame left the scene at the right cameras' time
+  for (size_t i = 0; i < rigs_.size(); ++i) {
+    truth->depth_m.push_back(renderer_.RenderCamera(rigs_[i].cam_l, false, true).depth_m);
+    if (!shadow) continue;
+    StereoImages clean;
+    clean.left = pairs[i].left.clone();
+    clean.right = desync ? renderer_.RenderCamera(rigs_[i].cam_r, false, false).gray : pairs[i].right.clone();
+    truth->clean.push_back(clean);
+  }
+}
+
 PerceptionFrame Perception::Process(mjData* d, const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& p_WB,
                                     const Eigen::Vector3d& waypoint_W, bool with_truth, bool keep_images) {
   PerceptionFrame f;
@@ -100,21 +103,12 @@ PerceptionFrame Perception::Process(mjData* d, const Eigen::Matrix3d& R_WB, cons
     pipeline_.SkipFrame();
     return f;
   }
+  const Stopwatch render;
+  std::vector<StereoImages> pairs = RenderPairs(d);
+  f.render_ms = render.ms();
   // The noise-free shadow pass needs the clean images (and, desynchronised, the
   // right views at the true time).
-  const bool shadow = with_truth && nz.any();
-  const Stopwatch render;
-  std::vector<cv::Mat1b> right_now;
-  std::vector<StereoImages> pairs = RenderPairs(d, with_truth, &f.truth.depth_m, shadow ? &right_now : nullptr);
-  f.render_ms = render.ms();
-
-  if (shadow) {
-    f.truth.clean = pairs;
-    for (size_t i = 0; i < pairs.size(); ++i) {
-      f.truth.clean[i].left = pairs[i].left.clone();
-      f.truth.clean[i].right = right_now.empty() ? pairs[i].right.clone() : right_now[i];
-    }
-  }
+  if (with_truth) RenderTruth(d, pairs, nz.any(), &f.truth);
   if (nz.any()) {
     for (auto& p : pairs) {
       AddImageNoise(p.left, nz.image_sigma, rng_);

@@ -36,7 +36,7 @@ struct PerceptionFrame {
   double t = 0;            // image time [s]
   bool dropped = false;    // lost frame: no decision
   Decision decision;       // the pipeline's output (empty when dropped)
-  double render_ms = 0;    // rendering the views (all of them, truth and shadow included)
+  double render_ms = 0;    // rendering the pipeline's views (the scorer's truth views apart)
   // Scores (sim/scorer.h) of a scored frame.
   // Stereo against ground truth, per pair (before injected blobs).
   std::vector<stereo::DisparityScore> stereo_scores;
@@ -81,8 +81,11 @@ class Perception {
   struct Snapshot {
     std::vector<double> qpos, mocap_pos, mocap_quat;
   };
-  std::vector<StereoImages> RenderPairs(mjData* d, bool want_depth, std::vector<cv::Mat1f>* depths,
-                                        std::vector<cv::Mat1b>* right_now);
+  std::vector<StereoImages> RenderPairs(mjData* d);
+  // The scorer's views, rendered apart so they cost the pipeline's timing nothing:
+  // truth depth per left camera and, with noise on (shadow), the noise-free pairs at
+  // the true time. pairs: the frame's views, before noise.
+  void RenderTruth(mjData* d, const std::vector<StereoImages>& pairs, bool shadow, FrameTruth* truth);
 
   const mjModel* m_;
   const Scenario& sc_;
