@@ -94,6 +94,7 @@ std::vector<MetricInfo> Build() {
   r.push_back(Shown(Info("brake_commands", "", "brake decisions that took effect"), "brake cmds"));
   r.push_back(Info("perception_frames", "", "perception frames processed (dropped ones included)"));
   r.push_back(Info("dropped_frames", "", "perception frames lost (noise.drop_prob)"));
+  r.push_back(Info("scored_frames", "", "perception frames scored against ground truth (metrics.score_every_frames)"));
   r.push_back(Info("first_avoid_time_s", "s", "the first avoid or brake command (null if none)"));
   r.push_back(Info("stereo_density_pct", "%", "pixels with a valid disparity, mean over scored frames"));
   r.push_back(Info("noise_cells_injected", "", "occupied cells of the noisy frames absent from their shadow pass"));

@@ -71,6 +71,7 @@ void SaaMetrics::AddFrame(const PerceptionFrame& f) {
   truth_matched_ += f.truth_matched;
   noise_cells_ += f.noise_cells;
   noise_rejected_ += f.noise_rejected;
+  scored_frames_ += !f.stereo_scores.empty();
   for (const auto& s : f.stereo_scores) {
     bad1_sum_ += s.bad1_pct;
     density_sum_ += s.density_pct;
@@ -108,6 +109,7 @@ void SaaMetrics::Write(nlohmann::json& j, bool saa_enabled) const {
   if (!saa_enabled) return;
   j["perception_frames"] = frames_;
   j["dropped_frames"] = dropped_;
+  j["scored_frames"] = scored_frames_;
   j["avoid_commands"] = avoid_commands_;
   j["brake_commands"] = brake_commands_;
   j["first_avoid_time_s"] = first_avoid_ >= 0 ? nlohmann::json(first_avoid_) : nlohmann::json(nullptr);

@@ -41,7 +41,7 @@ class SaaMetrics {
   long probable_cells_ = 0, probable_matched_ = 0, truth_cells_ = 0, truth_matched_ = 0;
   long noise_cells_ = 0, noise_rejected_ = 0;
   double bad1_sum_ = 0, density_sum_ = 0;
-  int scored_ = 0;
+  int scored_ = 0, scored_frames_ = 0;  // stereo scores (pairs), scored frames
   std::vector<double> census_, match_, og_, cc_, temporal_, avoid_, render_;  // [ms] per frame
 };
 

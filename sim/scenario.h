@@ -115,8 +115,10 @@ struct ExploreConfig {
 struct MetricsConfig {
   double near_miss_m = 0.5;        // clearance below this is a near miss [m]
   bool score_perception = true;    // ground-truth OG, stereo and noise scores (reads truth depth)
-  int score_every_frames = 1;      // score one perception frame in this many (the scorer's renders and
-                                   // shadow pass are off the other frames' path); 1 scores every frame
+  int score_every_frames = 5;      // score one perception frame in this many (the scorer's truth views
+                                   // and shadow pass cost about as much as the pipeline's frame, and
+                                   // neighbouring frames at 10-20 Hz score alike; a run still scores
+                                   // dozens of frames); 1 scores every frame
 };
 
 // One Monte Carlo dimension of a batch: each repeat draws key from a uniform range

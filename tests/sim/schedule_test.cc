@@ -115,5 +115,27 @@ TEST(Schedule, AClosedLoopRunTicksAtItsRates) {
   EXPECT_EQ(r.trajectory.size(), 50u);
 }
 
+// The scorer runs off the decision path: scoring one frame in 5 or every frame flies
+// the same trajectory with the same decisions; only how many frames were scored differs.
+TEST(Schedule, ScoringEveryNthFrameChangesNothingFlown) {
+  auto run = [](int every) {
+    Simulation sim(LoadScenario(kSrc + "/scenarios/thrown_box.yaml",
+                                {"metrics.score_every_frames=" + std::to_string(every)}));
+    return sim.Run(4.0);
+  };
+  const RunResult all = run(1), fifth = run(5);
+  const int frames = all.metrics["perception_frames"].get<int>();
+  EXPECT_EQ(fifth.metrics["perception_frames"].get<int>(), frames);
+  EXPECT_EQ(all.metrics["scored_frames"].get<int>(), frames);
+  EXPECT_EQ(fifth.metrics["scored_frames"].get<int>(), (frames + 4) / 5);
+  for (const char* key : {"avoid_commands", "brake_commands", "min_clearance_m", "pos_rmse_m", "max_tilt_deg"}) {
+    EXPECT_EQ(all.metrics[key], fifth.metrics[key]) << key;
+  }
+  ASSERT_EQ(all.trajectory.size(), fifth.trajectory.size());
+  for (size_t i = 0; i < all.trajectory.size(); ++i) {
+    ASSERT_EQ(all.trajectory[i].p_W, fifth.trajectory[i].p_W) << "t = " << all.trajectory[i].t;
+  }
+}
+
 }  // namespace
 }  // namespace saa::sim
