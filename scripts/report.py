@@ -133,6 +133,46 @@ class Run:
         return float(self.m("near_miss_m", DEFAULT_NEAR_MISS_M))
 
     @property
+    def batch(self):
+        b = self.metrics.get("batch")
+        return b if isinstance(b, dict) else {}
+
+    @property
+    def group(self):
+        """(scenario, config, saa) as stats.json groups it (sim/campaign_stats.cc): saa 'on' or 'off'
+        from saa_enabled, else from batch.twin."""
+        config = self.batch.get("config") if isinstance(self.batch.get("config"), str) else ""
+        enabled = self.metrics.get("saa_enabled")
+        saa = ("on" if enabled else "off") if isinstance(enabled, bool) else ("off" if self.batch.get("twin") else "on")
+        return str(self.metrics.get("scenario", "")), config, saa
+
+    @property
+    def drawn(self):
+        """{key: value text} of batch.drawn's 'key=value' entries, in drawn order."""
+        out = {}
+        for d in self.batch.get("drawn") or []:
+            if isinstance(d, str) and "=" in d:
+                k, v = d.split("=", 1)
+                out[k] = v
+        return out
+
+    @property
+    def campaign_clearance(self):
+        """Min clearance as stats.json counts it [m]: 0 for a collision, None for a crash or no obstacle."""
+        if self.metrics.get("result") == "crash":
+            return None
+        if self.metrics.get("collided") is True:
+            return 0.0
+        v = self.metrics.get("min_clearance_m")
+        return max(0.0, float(v)) if isinstance(v, (int, float)) and math.isfinite(v) else None
+
+    @property
+    def near_miss(self):
+        """A collision, or min clearance under near_miss_m (stats.json's near miss)."""
+        c = self.campaign_clearance
+        return c is not None and (self.metrics.get("collided") is True or c < self.near_miss_m)
+
+    @property
     def bubble_m(self):
         """(radius, recorded): older metrics.json files lack bubble_radius_m."""
         v = self.metrics.get("bubble_radius_m")
@@ -517,7 +557,8 @@ def plot_overview(runs, path):
     y = np.arange(len(runs))
     fig, (a0, a1) = plt.subplots(1, 2, figsize=(10, 0.32 * len(runs) + 1.4), sharey=True)
     mc = [r.metrics.get("min_clearance_m") for r in runs]
-    colours = [{"pass": "#43a047", "fail": "#e53935"}.get(r.metrics.get("result"), "#6a1b9a") for r in runs]
+    colours = [{"pass": "#43a047", "fail": "#e53935", "reference": "#90a4ae"}.get(r.metrics.get("result"), "#6a1b9a")
+               for r in runs]
     a0.barh(y, [v if isinstance(v, (int, float)) else 0 for v in mc], color=colours)
     for yi, v in zip(y, mc):
         a0.text(v if isinstance(v, (int, float)) else 0, yi, f" {v:.2f}" if isinstance(v, (int, float)) else " no obstacles",
@@ -555,7 +596,7 @@ table { border-collapse: collapse; font-size: 0.78em; margin: 0.5em 0; }
 div.wide { overflow-x: auto; } .nowrap { white-space: nowrap; }
 th, td { border: 1px solid #bbb; padding: 0.2em 0.45em; text-align: right; }
 th { background: #eceff1; } td.l, th.l { text-align: left; }
-.pass { background: #c8e6c9; } .fail { background: #ffcdd2; } .crash { background: #b71c1c; color: white; }
+.pass { background: #c8e6c9; } .reference, tr.off { background: #eceff1; } .fail { background: #ffcdd2; } .crash { background: #b71c1c; color: white; }
 .regressed { background: #ff8a80; font-weight: bold; } .ok { background: #e8f5e9; } .new { background: #e3f2fd; }
 .missing { background: #ffcdd2; font-style: italic; }
 .note { color: #555; font-size: 0.85em; } .small { font-size: 0.75em; color: #555; }
@@ -566,6 +607,9 @@ th { background: #eceff1; } td.l, th.l { text-align: left; }
 figcaption { font-size: 0.78em; color: #444; }
 .thumbs { display: flex; flex-wrap: wrap; gap: 0.5em; } .thumbs img { width: 300px; border: 1px solid #999; }
 .badge { padding: 0.1em 0.5em; border-radius: 0.3em; }
+.gallery { display: flex; flex-wrap: wrap; gap: 0.6em; } .gallery figure.card { margin: 0; width: 280px; }
+.gallery img { width: 280px; border: 1px solid #999; }
+table.configs td { white-space: nowrap; }
 """
 
 # Counts the images that loaded, for the browser test (tests/report/report_test.sh).
@@ -639,7 +683,7 @@ def summary_table(runs, regress, detailed, registry):
             if k in ("run", "scenario", "reason"):
                 cls.append("l")
             if k == "result":
-                cls.append(esc(v) if v in ("pass", "fail", "crash") else "crash")
+                cls.append(esc(v) if v in ("pass", "fail", "crash", "reference") else "crash")
             if rows and k in rows and k in judged:
                 row = rows[k]
                 title = f' title="baseline {esc(fmt(row.get("baseline")))}, verdict {esc(row.get("verdict"))}"'
@@ -661,7 +705,7 @@ def summary_table(runs, regress, detailed, registry):
     if regress is not None:  # baseline runs missing from this batch
         names = {r.name for r in runs}
         for name, rows in sorted(by_run.items()):
-            if name not in names:
+            if name not in names and not name.startswith("group "):  # group rows: campaign statistics
                 ncol = len(cols) + 1
                 h.append(f'<tr class="missing"><td class="l">{esc(name)}</td><td class="l regressed" colspan="{ncol - 1}">'
                          f'in the baseline, missing from this batch: REGRESSION</td></tr>')
@@ -827,6 +871,354 @@ def run_section(run, plot_dir, rel_plot_dir, max_images):
     return "".join(out)
 
 
+# ---------------------------------------------------------------- campaign (stats.json)
+
+# The envelope's default keys: a throw campaign's closing speed x bearing, as scripts/campaign draws them.
+DEFAULT_BY = ("speed_mps:5", "bearing_deg:6")
+# metrics.json failure_class values, in the order an SAA developer fixes them: sensor layout,
+# perception, latency, manoeuvre.
+TAXONOMY = ("unobservable", "undetected", "late", "avoidance")
+TAXONOMY_COLOURS = {"unobservable": "#9e9e9e", "undetected": "#7b1fa2", "late": "#ff9800", "avoidance": "#d32f2f"}
+CONFIG_COLOURS = ["#1565c0", "#2e7d32", "#c62828", "#6a1b9a", "#ef6c00", "#00838f"]
+
+
+def load_stats(folder):
+    """DIR/stats.json's groups (written by `saa_sim summarize`), or None when there is none."""
+    path = os.path.join(folder, "stats.json")
+    if not os.path.isfile(path):
+        return None
+    stats = read_json(path)
+    groups = stats.get("groups") if isinstance(stats, dict) else None
+    if not isinstance(groups, list) or not all(isinstance(g, dict) for g in groups):
+        raise InputError(f"{path}: expected {{\"groups\": [{{...}}, ...]}} as saa_sim summarize writes it")
+    return groups
+
+
+def gkey(g):
+    return str(g.get("scenario", "")), str(g.get("config", "") or ""), str(g.get("saa", ""))
+
+
+def gname(key, scenario=True):
+    """A group's name as regress names it: scenario[/config] saa on|off."""
+    s, c, saa = key
+    return (s if scenario else "") + (("/" if scenario else "") + c if c else "") + f" SAA {saa}"
+
+
+def pct(v):
+    return "–" if not isinstance(v, (int, float)) else f"{100 * v:.1f} %"
+
+
+def ci_text(ci, scale=100.0, digits=1):
+    if not (isinstance(ci, list) and len(ci) == 2 and all(isinstance(x, (int, float)) for x in ci)):
+        return "–"
+    return f"[{scale * ci[0]:.{digits}f}, {scale * ci[1]:.{digits}f}]"
+
+
+def envelope_keys(args, runs):
+    """The two --by specs of the heat map and whether they were asked for: --by as given, else
+    DEFAULT_BY when the runs drew those keys, else the first two keys the runs drew."""
+    if args.by:
+        return args.by, True
+    drawn = []
+    for r in runs:
+        for k in r.drawn:
+            if k not in drawn:
+                drawn.append(k)
+    last = {k.rsplit(".", 1)[-1] for k in drawn}
+    if all(spec.split(":")[0] in last for spec in DEFAULT_BY):
+        return list(DEFAULT_BY), False
+    return drawn[:2], False
+
+
+def load_envelope(args, folder, specs, asked):
+    """(stats_by.json contents or None, note): `saa_sim stats DIR --by ...`, which writes DIR/stats_by.json."""
+    if not specs:
+        return None, "The runs drew nothing (no vary: or encounter: ranges), so there is no envelope."
+    cmd = [args.saa_sim, "stats", folder] + [a for spec in specs for a in ("--by", spec)]
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if p.returncode != 0:
+        msg = f"saa_sim stats {' '.join(cmd[3:])} failed (exit {p.returncode}): {p.stderr.strip()}"
+        if asked:
+            raise InputError(msg)
+        return None, msg
+    return read_json(os.path.join(folder, "stats_by.json")), ""
+
+
+def bin_order(label):
+    """Sort key of a `stats --by` cell label: '[lo, hi)' by lo, other values as text."""
+    if label.startswith("[") and "," in label:
+        try:
+            return 0, float(label[1:label.index(",")]), label
+        except ValueError:
+            pass
+    try:
+        return 0, float(label), label
+    except ValueError:
+        return 1, 0.0, label
+
+
+def plot_clearance_cdf(scenario, curves, near_miss_m, path):
+    """Empirical CDF of min clearance per group of one scenario. curves: [(key, [clearance m])]."""
+    fig, ax = plt.subplots(figsize=(7.2, 3.8))
+    configs = sorted({k[1] for k, _ in curves})
+    top = max([max(v) for _, v in curves if v] + [2 * near_miss_m])
+    for key, vals in curves:
+        if not vals:
+            continue
+        x = np.sort(np.asarray(vals, dtype=float))
+        y = np.arange(1, len(x) + 1) / len(x)
+        colour = CONFIG_COLOURS[configs.index(key[1]) % len(CONFIG_COLOURS)]
+        ax.step(np.concatenate([[0.0], x, [top * 1.05]]), np.concatenate([[0.0], y, [1.0]]), where="post",
+                color=colour, lw=1.6 if key[2] == "on" else 1.2, ls="-" if key[2] == "on" else "--",
+                label=f"{gname(key, scenario=False).strip()} (n = {len(x)})")
+    ax.axvline(near_miss_m, color="#e53935", lw=1, ls=":", label=f"near miss {near_miss_m:g} m")
+    ax.set_xlim(0, top * 1.05)
+    ax.set_ylim(0, 1.02)
+    ax.set_xlabel("min clearance [m] (a collision counts 0 m)")
+    ax.set_ylabel("fraction of runs ≤ x")
+    ax.set_title(f"{scenario}: min clearance, SAA on (solid) and off (dashed)", fontsize=10)
+    ax.grid(True, lw=0.3)
+    ax.legend(loc="lower right", fontsize=7, framealpha=0.85)
+    fig.tight_layout()
+    save(fig, path)
+
+
+def plot_envelope(scenario, keys, cells, path):
+    """Collision rate heat maps of one scenario's groups over two drawn keys (one panel per group).
+    cells: {group key: [stats_by.json cell]}; keys: the drawn keys (one or two)."""
+    kx, ky = keys[0], keys[1] if len(keys) > 1 else None
+    xs = sorted({c[kx] for cs in cells.values() for c in cs}, key=bin_order)
+    ys = sorted({c[ky] for cs in cells.values() for c in cs}, key=bin_order) if ky else [""]
+    n = len(cells)
+    fig, axes = plt.subplots(1, n, figsize=(min(16, (0.8 * len(xs) + 0.6) * n + 2.4), 0.45 * len(ys) + 2.6),
+                             squeeze=False, sharey=True)
+    cmap = plt.get_cmap("Reds").copy()
+    cmap.set_bad("#eeeeee")
+    im = None
+    for p, (ax, (key, cs)) in enumerate(zip(axes[0], cells.items())):
+        rate = np.full((len(ys), len(xs)), np.nan)
+        text = {}
+        for c in cs:
+            i, j = ys.index(c[ky]) if ky else 0, xs.index(c[kx])
+            if c.get("n"):
+                rate[i, j] = c["collisions"] / c["n"]
+            text[i, j] = f"{c.get('collisions', 0)}/{c.get('n', 0)}"
+        im = ax.imshow(np.ma.masked_invalid(rate), cmap=cmap, vmin=0, vmax=1, origin="lower", aspect="auto")
+        for (i, j), t in text.items():
+            dark = np.isfinite(rate[i, j]) and rate[i, j] > 0.6
+            ax.text(j, i, t, ha="center", va="center", fontsize=7, color="white" if dark else "black")
+        ax.set_xticks(range(len(xs)), xs, rotation=35, ha="right", fontsize=7)
+        if p == 0:
+            ax.set_yticks(range(len(ys)), ys, fontsize=7)
+            if ky:
+                ax.set_ylabel(ky, fontsize=8)
+        ax.set_xlabel(kx, fontsize=8)
+        ax.set_title(gname(key, scenario=False).strip(), fontsize=9)
+    fig.suptitle(f"{scenario}: collision rate (collisions/runs per cell; grey: no run)", fontsize=10)
+    fig.colorbar(im, ax=list(axes[0]), fraction=0.04, pad=0.02, label="collision rate")
+    save(fig, path, tight=True)
+
+
+def plot_taxonomy(groups, path):
+    """Stacked bars of the failure taxonomy counts of each SAA-on group that has one."""
+    names = [gname(gkey(g)) for g in groups]
+    extra = sorted({k for g in groups for k in g["taxonomy"] if k not in TAXONOMY})
+    fig, ax = plt.subplots(figsize=(7.2, 0.45 * len(groups) + 1.6))
+    y = np.arange(len(groups))
+    left = np.zeros(len(groups))
+    for cls in list(TAXONOMY) + extra:
+        v = np.array([float(g["taxonomy"].get(cls) or 0) for g in groups])
+        ax.barh(y, v, left=left, color=TAXONOMY_COLOURS.get(cls, "#607d8b"), label=cls)
+        for yi, lo, w in zip(y, left, v):
+            if w:
+                ax.text(lo + w / 2, yi, f"{w:g}", ha="center", va="center", fontsize=7, color="white")
+        left += v
+    ax.set_yticks(y, names, fontsize=8)
+    ax.invert_yaxis()
+    ax.set_xlabel("collisions and near misses, by the class of their first event")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
+    ax.grid(True, axis="x", lw=0.3)
+    fig.tight_layout()
+    save(fig, path, tight=True)
+
+
+def group_table(groups):
+    """One row per stats.json group, in its order (scenario, config, SAA)."""
+    tax = any(isinstance(g.get("taxonomy"), dict) for g in groups)
+    head = ("<tr><th class=\"l\">scenario</th><th class=\"l\">config</th><th class=\"l\">SAA</th><th>n</th>"
+            "<th>crashes</th><th>collisions</th><th>collision rate</th><th>95 % CI [%]</th><th>near misses</th>"
+            "<th>near-miss rate</th><th>95 % CI [%]</th><th>clearance p5 [m]</th><th>p50 [m]</th><th>goal rate</th>"
+            "<th>risk ratio</th><th>95 % CI</th><th>twins</th>" + ("<th>observable</th>" if tax else "") + "</tr>")
+    rows = []
+    for g in groups:
+        s, c, saa = gkey(g)
+        rr = g.get("risk_ratio")
+        if isinstance(rr, (int, float)):
+            rr_text, rr_ci = f"{rr:.3g}", ci_text(g.get("risk_ratio_ci95"), 1.0, 3)
+        elif saa == "on" and g.get("twins_n") and g.get("n"):
+            rr_text, rr_ci = "–", "twins never collide"
+        else:
+            rr_text, rr_ci = "–", "–"
+        cells = [("scenario", s, "l"), ("config", c or "–", "l"), ("saa", saa, "l"), ("n", g.get("n"), ""),
+                 ("crashes", g.get("crashes"), ""), ("collisions", g.get("collisions"), ""),
+                 ("collision_rate", pct(g.get("collision_rate")), ""),
+                 ("collision_ci95", ci_text(g.get("collision_ci95")), ""), ("near_misses", g.get("near_misses"), ""),
+                 ("near_miss_rate", pct(g.get("near_miss_rate")), ""),
+                 ("near_miss_ci95", ci_text(g.get("near_miss_ci95")), ""),
+                 ("clearance_p5", fmt(g.get("clearance_p5")), ""), ("clearance_p50", fmt(g.get("clearance_p50")), ""),
+                 ("goal_rate", pct(g.get("goal_rate")), ""), ("risk_ratio", rr_text, ""), ("risk_ratio_ci95", rr_ci, ""),
+                 ("twins_n", g.get("twins_n", "–"), "")]
+        if tax:
+            cells.append(("observable", g.get("observable", "–"), ""))
+        cls = "off" if saa == "off" else ("fail" if g.get("collisions") else "pass")
+        rows.append(f'<tr class="{cls}" data-scenario="{esc(s)}" data-config="{esc(c)}" data-saa="{esc(saa)}">' +
+                    "".join(f'<td class="{k2}" data-k="{k}">{esc(fmt(v) if not isinstance(v, str) else v)}</td>'
+                            for k, v, k2 in cells) + "</tr>")
+    return f'<div class="wide"><table id="campaign-groups">{head}{"".join(rows)}</table></div>'
+
+
+def side_by_side(groups):
+    """Groups ordered by configuration, SAA on before its twins off."""
+    return sorted(groups, key=lambda g: (gkey(g)[1], gkey(g)[2] != "on"))
+
+
+def config_table(scenario, groups):
+    """One scenario's groups side by side, a column each (configurations, then SAA on before off)."""
+    gs = side_by_side(groups)
+    metrics = [("runs", lambda g: fmt(g.get("n"))),
+               ("collision rate [95 % CI]", lambda g: f"{pct(g.get('collision_rate'))} {ci_text(g.get('collision_ci95'))}"),
+               ("near-miss rate [95 % CI]", lambda g: f"{pct(g.get('near_miss_rate'))} {ci_text(g.get('near_miss_ci95'))}"),
+               ("clearance p5 / p50 [m]", lambda g: f"{fmt(g.get('clearance_p5'))} / {fmt(g.get('clearance_p50'))}"),
+               ("goal rate", lambda g: pct(g.get("goal_rate"))),
+               ("risk ratio [95 % CI]", lambda g: "–" if g.get("risk_ratio") is None else
+                f"{g['risk_ratio']:.3g} {ci_text(g.get('risk_ratio_ci95'), 1.0, 3)}")]
+    h = [f'<table class="configs" data-scenario="{esc(scenario)}"><tr><th class="l">{esc(scenario)}</th>' +
+         "".join(f"<th>{esc(gname(gkey(g), scenario=False).strip())}</th>" for g in gs) + "</tr>"]
+    for label, f in metrics:
+        h.append(f'<tr><td class="l">{esc(label)}</td>' + "".join(f"<td>{esc(f(g))}</td>" for g in gs) + "</tr>")
+    h.append("</table>")
+    return "".join(h)
+
+
+def gallery(fails, names, detailed, limit):
+    """Cards of the SAA-on collisions and near misses, worst first, each linking to its run section."""
+    out = ['<div class="gallery">']
+    for r in fails[:limit]:
+        c = r.campaign_clearance
+        what = "collision" if r.metrics.get("collided") else f"near miss, {c:.2f} m"
+        fc = r.metrics.get("failure_class")
+        twin = r.name + "_off"
+        facts = [esc(what)] + ([f"class <b>{esc(fc)}</b>"] if fc else [])
+        if twin in names:
+            t = names[twin]
+            tw = "collided" if t.metrics.get("collided") else f"{fmt(t.campaign_clearance)} m"
+            href = f"#run-{twin}" if twin in detailed else f"{t.rel}/metrics.json"
+            facts.append(f'twin <a href="{esc(href)}">{esc(twin)}</a>: {esc(tw)}')
+        drawn = ", ".join(f"{k.rsplit('.', 1)[-1]} {v}" for k, v in r.drawn.items())
+        thumb = f"report/{r.name.replace('/', '_')}_topdown.png"
+        img = (f'<a href="#run-{esc(r.name)}"><img src="{esc(thumb)}" alt="{esc(r.name)}"></a>'
+               if thumb.split("/", 1)[1] in WRITTEN else "")
+        out.append(f'<figure class="card">{img}<figcaption><a href="#run-{esc(r.name)}">{esc(r.name)}</a>: '
+                   f'{"; ".join(facts)}<br><span class="small">{esc(drawn)}</span></figcaption></figure>')
+    out.append("</div>")
+    rest = fails[limit:]
+    if rest:
+        out.append(f'<p class="small">{len(rest)} more (<code>--gallery N</code> shows more): ' +
+                   " ".join(link(f"#run-{r.name}" if r.name in detailed else f"{r.rel}/metrics.json", r.name)
+                            for r in rest) + "</p>")
+    return "".join(out)
+
+
+def campaign_fails(runs):
+    """The SAA-on collisions and near misses: collisions first, then by min clearance."""
+    fails = [r for r in runs if r.group[2] == "on" and r.near_miss]
+    return sorted(fails, key=lambda r: (not r.metrics.get("collided"), r.campaign_clearance, r.name))
+
+
+def campaign_section(args, groups, runs, envelope, envelope_note, fails, detailed, plot_dir):
+    out = ['<p class="note">From <code>stats.json</code> (<code>saa_sim summarize</code>): one group per scenario, '
+           "configuration and SAA on/off. Rates are of the runs that did not crash, with Wilson 95 % intervals; "
+           "a near miss is a min clearance under <code>near_miss_m</code>, collisions included; the risk ratio is "
+           "P(collision | SAA on) / P(collision | its SAA-off twins) with Katz's log interval.</p>",
+           group_table(groups)]
+    by_scenario = {}
+    for g in groups:
+        by_scenario.setdefault(gkey(g)[0], []).append(g)
+    configs = sorted({gkey(g)[1] for g in groups})
+    if len(configs) > 1:
+        out.append(f"<h3>Configurations side by side</h3><p class=\"note\">{len(configs)} configurations "
+                   f"({esc(', '.join(c or '(none)' for c in configs))}) flew the same draws.</p>")
+        out.append('<div class="plots">' + "".join(config_table(s, gs) for s, gs in by_scenario.items()) + "</div>")
+
+    # Clearance CDFs, from each run's metrics.json.
+    out.append("<h3>Clearance with and without SAA</h3>")
+    figs = []
+    for s, gs in by_scenario.items():
+        curves = [(gkey(g), [r.campaign_clearance for r in runs
+                             if r.group == gkey(g) and r.campaign_clearance is not None]) for g in side_by_side(gs)]
+        if not any(v for _, v in curves):
+            out.append(f'<p class="note">{esc(s)}: no run recorded a clearance (no obstacles).</p>')
+            continue
+        nm = next((r.near_miss_m for r in runs if r.group[0] == s), DEFAULT_NEAR_MISS_M)
+        f = f"campaign_cdf_{s}.png"
+        plot_clearance_cdf(s, curves, nm, os.path.join(plot_dir, f))
+        figs.append((f, f"{s}: the share of runs whose min clearance is at most x, per configuration, SAA on "
+                     "(solid) and its twins off (dashed). Lower and further left is worse."))
+    out.append(figures(figs))
+
+    out.append("<h3>Safety envelope</h3>")
+    if envelope is None:
+        out.append(f'<p class="note">{esc(envelope_note)}</p>')
+    else:
+        keys = envelope.get("by") or []
+        out.append('<p class="note">Collision rate by ' + " and ".join(f"<code>{esc(k)}</code>" for k in keys) +
+                   " (<code>saa_sim stats --by</code>, equal-width bins; <code>DIR/stats_by.json</code>); "
+                   "<code>--by KEY[:BINS]</code> (twice) picks other keys.</p>")
+        figs = []
+        for s, gs in by_scenario.items():
+            cells = {gkey(g): [c for c in envelope.get("cells", []) if gkey(c) == gkey(g)] for g in side_by_side(gs)}
+            cells = {k: v for k, v in cells.items() if v}
+            if not cells:
+                out.append(f'<p class="note">{esc(s)}: no run drew every envelope key.</p>')
+                continue
+            f = f"campaign_envelope_{s}.png"
+            plot_envelope(s, keys, cells, os.path.join(plot_dir, f))
+            figs.append((f, f"{s}: the collision rate in each cell of the drawn keys, per group, as collisions/runs."))
+        out.append(figures(figs, full=True))
+
+    out.append("<h3>Failure taxonomy</h3>")
+    tax = [g for g in groups if isinstance(g.get("taxonomy"), dict)]
+    if not tax:
+        out.append('<p class="note" id="no-taxonomy">The failure taxonomy is not in this stats.json: no group has '
+                   "<code>taxonomy</code> counts (a summary by an older <code>saa_sim</code>).</p>")
+    else:
+        plot_taxonomy(tax, os.path.join(plot_dir, "campaign_taxonomy.png"))
+        out.append(figures([("campaign_taxonomy.png", "Each SAA-on collision and near miss by the class of its first "
+                             "event: unobservable (never in view), undetected (seen, not detected), late (detected "
+                             "too late to evade) or avoidance (detected in time, still too close).")], full=True))
+
+    out.append("<h3>Failures</h3>")
+    if not fails:
+        out.append('<p class="note">No SAA-on run collided or came within the near-miss distance.</p>')
+    else:
+        out.append(f'<p class="note">{len(fails)} SAA-on run{"s" if len(fails) != 1 else ""} collided or came within '
+                   "the near-miss distance, collisions first, then by min clearance; each opens its run section "
+                   "below. The SAA-off twins are references (they are meant to collide) and are not listed.</p>")
+        out.append(gallery(fails, {r.name: r for r in runs}, detailed, args.gallery))
+    return "".join(out)
+
+
+def figures(figs, full=False):
+    """A row of plots from report/ with captions."""
+    if not figs:
+        return ""
+    cls = ' class="full"' if full else ""
+    return ('<div class="plots">' + "".join(
+        f'<figure><a href="report/{esc(f)}"><img{cls} src="report/{esc(f)}" alt="{esc(f)}"></a>'
+        f"<figcaption>{esc(cap)}</figcaption></figure>" for f, cap in figs) + "</div>")
+
+
+
 def main():
     ap = argparse.ArgumentParser(prog="scripts/report", description="Writes DIR/report.html for saa_sim results.")
     ap.add_argument("dir", metavar="DIR", help="batch output folder, or a single run folder")
@@ -835,11 +1227,20 @@ def main():
     ap.add_argument("--all", action="store_true", help="detailed plots for every run, not only repeat 0 and "
                     "the runs that did not pass or regressed")
     ap.add_argument("--max-images", type=int, default=8, metavar="N", help="diagnostic images shown per run [8]")
+    ap.add_argument("--by", action="append", metavar="KEY[:BINS]", help="a drawn key of the campaign's envelope "
+                    "heat map, as `saa_sim stats --by` takes it (twice for two keys) [speed_mps:5 and bearing_deg:6 "
+                    "when drawn, else the first two keys drawn]")
+    ap.add_argument("--gallery", type=int, default=40, metavar="N", help="SAA-on collisions and near misses "
+                    "shown (and detailed) in a campaign's gallery of failures [40]")
     ap.add_argument("--saa-sim", default=os.path.join(REPO, "build", "bin", "saa_sim"), metavar="PATH",
                     help="the saa_sim program: its metric registry, and regress for --baseline [build/bin/saa_sim]")
     args = ap.parse_args()
     if args.max_images < 0:
         ap.error("--max-images must be 0 or more")
+    if args.gallery < 0:
+        ap.error("--gallery must be 0 or more")
+    if args.by and len(args.by) > 2:
+        ap.error("--by is given once or twice (a heat map has two axes)")
     try:
         return write_report(args)
     except InputError as e:
@@ -853,31 +1254,50 @@ def write_report(args):
     regress, source = load_regress(args, folder, single)
     by_run = regress_by_run(regress)
 
+    groups = None if single else load_stats(folder)
+    if groups is not None:  # the envelope first: a --by key no run drew is bad input, before any plot
+        envelope, envelope_note = load_envelope(args, folder, *envelope_keys(args, runs))
+    elif args.by:
+        raise InputError(f"--by needs a campaign: {folder} has no stats.json (saa_sim summarize writes it)")
+    fails = campaign_fails(runs) if groups is not None else []
+    shown = {r.name for r in fails[:args.gallery]}
+
     def interesting(r):
         regressed = any(row.get("verdict") == "REGRESSION" for row in by_run.get(r.name, {}).values())
-        return args.all or single or r.repeat in (None, 0) or r.metrics.get("result") != "pass" or regressed
+        # A twin's result is "reference", not a failure: its section only at repeat 0 (or regressed).
+        unusual = r.metrics.get("result") not in ("pass", "reference")
+        return args.all or single or r.repeat in (None, 0) or unusual or regressed or r.name in shown
 
     detailed = [r for r in runs if interesting(r)]
     plot_dir = os.path.join(folder, "report")
     os.makedirs(plot_dir, exist_ok=True)
     before = {f for f in os.listdir(plot_dir) if f.endswith(".png")}
 
-    counts = {k: sum(r.metrics.get("result") == k for r in runs) for k in ("pass", "fail", "crash")}
+    # The run sections first: their plots are written then, and the gallery shows their top-down views.
+    sections = {r.name: run_section(r, plot_dir, "report", args.max_images) for r in detailed}
+    counts = {k: sum(r.metrics.get("result") == k for r in runs) for k in ("pass", "fail", "crash", "reference")}
     title = f"saa_sim report: {os.path.basename(os.path.abspath(folder))}"
     body = [f"<h1>{esc(title)}</h1>",
             f'<p>{len(runs)} run{"s" if len(runs) != 1 else ""}: '
             f'<span class="badge pass">{counts["pass"]} pass</span> '
             f'<span class="badge fail">{counts["fail"]} fail</span> '
-            f'<span class="badge crash">{counts["crash"]} crash</span>. '
+            f'<span class="badge crash">{counts["crash"]} crash</span>' +
+            (f' <span class="badge reference">{counts["reference"]} reference (SAA-off twins)</span>'
+             if counts["reference"] else "") + ". "
             f'Folder <code>{esc(os.path.abspath(folder))}</code>; report written {esc(stamp(datetime.datetime.now().timestamp()))} '
             f'on {esc(socket.gethostname())}.</p>',
             "<h2>Provenance</h2>", provenance_section(runs),
             '<p class="small">The host is not recorded in metrics.json unless its provenance has it; '
             "times are when each metrics.json was written.</p>",
-            "<h2>Regression</h2>", regress_section(regress, source, runs, folder),
-            "<h2>Summary</h2>",
+            "<h2>Regression</h2>", regress_section(regress, source, runs, folder)]
+    if groups is not None:
+        body += ['<h2 id="campaign">Campaign</h2>',
+                 campaign_section(args, groups, runs, envelope, envelope_note, fails, {r.name for r in detailed},
+                                  plot_dir)]
+    body += ["<h2>Summary</h2>",
             '<p class="note">Every run, from its metrics.json (a run\'s name links to its plots, or to its '
-            "metrics.json when it has none here). Result: green pass, red fail, dark red crash. "
+            "metrics.json when it has none here). Result: green pass, red fail, dark red crash, grey reference "
+            "(an SAA-off twin). "
             "With a baseline, a regressed metric's cell is red and shows the baseline value; hover a cell for its "
             "verdict. RTF and wall time are timing: they vary between identical runs and are never judged.</p>",
             summary_table(runs, regress, {r.name for r in detailed}, load_registry(args))]
@@ -889,9 +1309,10 @@ def write_report(args):
     body.append("<h2>Runs</h2>")
     if len(detailed) < len(runs):
         body.append(f'<p class="note">Detailed for {len(detailed)} of {len(runs)} runs: repeat 0 of each scenario and '
-                    "every run that did not pass or regressed (<code>--all</code> for every run).</p>")
+                    "every run that did not pass or regressed" + (", and the gallery's failures" if groups else "") +
+                    " (<code>--all</code> for every run).</p>")
     for r in detailed:
-        body.append(run_section(r, plot_dir, "report", args.max_images))
+        body.append(sections[r.name])
 
     page = ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             f"<title>{esc(title)}</title><style>{CSS}</style></head>\n"

@@ -47,11 +47,19 @@ endforeach()
 add_test(NAME report_browser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(report_browser PROPERTIES LABELS report TIMEOUT 300 ENVIRONMENT "LP_NUM_THREADS=1")
+# The campaign section: a 16-run throw campaign with twins and two configurations,
+# summarized; its group table against stats.json, the CDF, envelope and taxonomy
+# plots, the gallery's links to run sections, and every image loading in Chromium
+# (tests/report/campaign_report_test.sh).
+add_test(NAME report_campaign
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/campaign_report_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(report_campaign PROPERTIES LABELS report TIMEOUT 300 ENVIRONMENT "LP_NUM_THREADS=1")
 # --- Slurm (issue 5) ---------------------------------------------------------
 # tests/slurm/slurm_test.sh brings up a throwaway single-node Slurm (munge,
 # slurmctld, slurmd on free loopback ports, all files in a temporary folder), runs
-# a 4-task job array through scripts/slurm-batch and checks that its summary is
-# byte-identical to `saa_sim batch`'s, and that killed and never-started tasks
+# a 4-task job array and a 12-task campaign (twins, two configurations) through
+# scripts/slurm-batch and checks that their summary and stats are byte-identical
+# to `saa_sim batch`'s, and that killed and never-started tasks
 # are crashes in the summary; it tears everything down on exit. Serial: its
 # array uses both cores. Label `slurm`: ctest -L slurm.
 add_test(NAME slurm_batch

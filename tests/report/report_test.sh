@@ -5,18 +5,17 @@
 # whose report has its own plots and map images), writes the report against
 # tests/data/baseline_short, and checks that
 #   1. report.html exists, has no http:// or https:// anywhere, and every src/href is a
-#      relative path to a local file that exists; it shows every run, the four plots of
-#      each SAA run, hover's top-down view only, diagnostic images, and the verdicts;
+#      relative path to a local file that exists or an id on the page; it shows every
+#      run, the four plots of each SAA run, hover's top-down view only, diagnostic
+#      images, and the verdicts;
 #   2. headless Chromium renders it: a screenshot of the expected size with substantial
 #      non-white, multi-coloured content;
 #   3. every image loaded: the page's own script writes data-images-loaded and
 #      data-images-total into <body> on load, read back with --dump-dom; loaded must
 #      equal total, total must equal the <img> count of the file, and be > 0.
+# (The link and image checks are tests/report/browser.sh's.)
 #
 #   tests/report/report_test.sh SOURCE_DIR BUILD_DIR     (ctest -L report runs it)
-#
-# Chromium runs headless with a fresh profile and HOME in a temporary folder, no
-# network services, --no-sandbox (needed as root), each call bounded by timeout.
 set -euo pipefail
 if [ $# -ne 2 ]; then
   echo "usage: $0 SOURCE_DIR BUILD_DIR" >&2
@@ -31,6 +30,8 @@ fail() {
   echo "report_test: FAIL: $*" >&2
   exit 1
 }
+# shellcheck source=browser.sh
+. "${src}/tests/report/browser.sh"
 [ -x "${saa_sim}" ] || fail "${saa_sim} is missing (build first)"
 [ -x "${chromium}" ] || fail "${chromium} is missing (scripts/setup installs Debian's chromium)"
 "${python}" -c 'import matplotlib' 2>/dev/null || fail "${python} cannot import matplotlib (scripts/setup installs it)"
@@ -62,40 +63,12 @@ page="${batch}/report.html"
 [ -s "${page}" ] || fail "no ${page}"
 
 # 3. Static checks of the page: no network, local relative files only, expected content.
+n_img="$(page_refs "${page}")"
 "${python}" - "${page}" <<'PY' || fail "static checks of report.html"
-import os, sys
-from html.parser import HTMLParser
-page = sys.argv[1]
-root = os.path.dirname(page)
-text = open(page, encoding="utf-8").read()
+import re, sys
+text = open(sys.argv[1], encoding="utf-8").read()
 errors = []
-for scheme in ("http://", "https://"):
-    if scheme in text.lower():
-        errors.append(f"the page contains {scheme}")
-
-class Refs(HTMLParser):
-    def __init__(self):
-        super().__init__()
-        self.refs, self.imgs = [], []
-    def handle_starttag(self, tag, attrs):
-        for k, v in attrs:
-            if k in ("src", "href") and v is not None:
-                self.refs.append((tag, v))
-                if tag == "img":
-                    self.imgs.append(v)
-            if tag in ("link", "iframe", "object", "embed") or (tag == "script" and k == "src"):
-                errors.append(f"external resource tag <{tag}>")
-
-p = Refs()
-p.feed(text)
-for tag, ref in p.refs:
-    if ref.startswith("#"):
-        continue
-    if ":" in ref or ref.startswith("/"):
-        errors.append(f"<{tag}> {ref} is not a relative local path")
-    elif not os.path.isfile(os.path.join(root, ref)):
-        errors.append(f"<{tag}> {ref} does not exist")
-srcs = set(p.imgs)
+srcs = set(re.findall(r'<img[^>]* src="([^"]*)"', text))
 for run in ("tree_approach", "thrown_box"):
     for kind in ("topdown", "clearance", "decisions", "timing"):
         if f"report/{run}_{kind}.png" not in srcs:
@@ -120,28 +93,12 @@ if errors:
     print("\n".join(errors), file=sys.stderr)
     sys.exit(1)
 PY
-n_img="$("${python}" -c 'import sys, re; print(len(re.findall(r"<img\b", open(sys.argv[1]).read())))' "${page}")"
 
 # 4. Headless Chromium: a screenshot, then the DOM after the load event.
-chrome() {  # extra arguments...
-  rm -rf "${tmp}/profile"
-  HOME="${tmp}/home" XDG_CONFIG_HOME="${tmp}/home/.config" XDG_CACHE_HOME="${tmp}/home/.cache" \
-    timeout 90 "${chromium}" --headless --no-sandbox --disable-gpu --no-first-run \
-    --disable-background-networking --disable-component-update --disable-sync \
-    --user-data-dir="${tmp}/profile" "$@" 2>>"${tmp}/chromium.log"
-}
 chrome --screenshot="${tmp}/shot.png" --window-size=1280,2400 "file://${page}" >/dev/null ||
   { tail -20 "${tmp}/chromium.log" >&2; fail "chromium --screenshot failed"; }
 [ -s "${tmp}/shot.png" ] || fail "chromium wrote no screenshot"
-chrome --dump-dom --virtual-time-budget=5000 --window-size=1280,2400 "file://${page}" >"${tmp}/dom.html" ||
-  { tail -20 "${tmp}/chromium.log" >&2; fail "chromium --dump-dom failed"; }
-body="$(grep -o '<body[^>]*>' "${tmp}/dom.html" | head -1)"
-loaded="$(sed -n 's/.*data-images-loaded="\([0-9]*\)".*/\1/p' <<<"${body}")"
-total="$(sed -n 's/.*data-images-total="\([0-9]*\)".*/\1/p' <<<"${body}")"
-if [ -z "${loaded}" ] || [ -z "${total}" ]; then fail "the rendered <body> has no image counts: ${body}"; fi
-[ "${total}" -gt 0 ] || fail "the rendered page counted no images"
-[ "${total}" -eq "${n_img}" ] || fail "the page's script counted ${total} images, the file has ${n_img}"
-[ "${loaded}" -eq "${total}" ] || fail "only ${loaded} of ${total} images loaded in Chromium"
+loaded="$(images_loaded "${page}" "${n_img}")"
 
 # 5. The screenshot is a real 1280x2400 image with plots on it, not a blank page.
 "${python}" - "${tmp}/shot.png" <<'PY' || fail "the screenshot does not show a rendered report"
@@ -162,4 +119,4 @@ assert non_white > 0.05, "the screenshot is almost all white"
 assert colourful > 0.01, "the screenshot has almost no colour (no plots rendered?)"
 assert colours > 50, "the screenshot has too few distinct colours"
 PY
-echo "report_test: ok: ${loaded}/${total} images loaded"
+echo "report_test: ok: ${loaded} images loaded"

@@ -11,7 +11,12 @@
 #      scripts/slurm-batch (waiting), and the same batch with `saa_sim batch -j 2`.
 #      Both exit 0, the Slurm folder holds the 4 runs' metrics.json, and its
 #      summary.csv and summary.json are byte-identical to the local batch's.
-#   3. A killed array: 2 long runs, one at a time (--max-running 1, --no-wait); the
+#   3. A campaign through the manifest: tests/data/scenarios/throw_small.yaml, 3 draws
+#      with SAA-off twins under two configurations (12 runs), through scripts/slurm-batch
+#      and through `saa_sim batch -j 2`. Both exit alike, the twins are references of
+#      the configuration they twin, and stats.json and stats.csv (rates, intervals, risk
+#      ratios) are byte-identical, as are summary.csv and summary.json.
+#   4. A killed array: 2 long runs, one at a time (--max-running 1, --no-wait); the
 #      running task is cancelled. `saa_sim summarize` exits 1 and lists both runs as
 #      crashes: the killed one (no metrics.json) and the one that never started.
 # On exit, success or not, every job is cancelled and the daemons are stopped by
@@ -207,7 +212,39 @@ for f in summary.csv summary.json; do
 done
 step "4 runs on Slurm; summary.csv and summary.json byte-identical to saa_sim batch's"
 
-# 3. A task cancelled while it runs, and one that never starts.
+# 3. A campaign: the same draws with twins and two configurations, on Slurm and locally.
+campaign=("${src}/tests/data/scenarios/throw_small.yaml" --repeat 3 --twins --images none
+          --config slow:saa.perception_hz=5 --config fast:saa.perception_hz=10)
+step "a campaign (3 draws x 2 configurations, with twins: 12 tasks) through scripts/slurm-batch"
+slurm_status=0
+SAA_SIM="${sim}" timeout 180 "${src}/scripts/slurm-batch" --poll-s 1 -- "${campaign[@]}" --out "${tmp}/camp_slurm" \
+  >/dev/null 2>"${tmp}/camp_slurm.err" || slurm_status=$?
+((slurm_status != 124)) || fail "slurm-batch still waiting for the campaign after 180 s"
+((slurm_status <= 1)) || { cat "${tmp}/camp_slurm.err" >&2; fail "slurm-batch exited ${slurm_status} on the campaign"; }
+step "the same campaign with saa_sim batch -j 2"
+local_status=0
+"${sim}" batch "${campaign[@]}" -j 2 --timeout-s 120 --out "${tmp}/camp_local" 2>/dev/null || local_status=$?
+((local_status <= 1)) || fail "saa_sim batch exited ${local_status} on the campaign"
+((slurm_status == local_status)) || fail "slurm-batch exited ${slurm_status}, saa_sim batch ${local_status}"
+runs=("${tmp}"/camp_slurm/*/metrics.json)
+((${#runs[@]} == 12)) || fail "${#runs[@]} run folders with metrics.json in the Slurm campaign, not 12"
+for cfg in slow fast; do
+  for r in 00 01 02; do
+    twin="${tmp}/camp_slurm/throw_small_r${r}_${cfg}_off/metrics.json"
+    [ -f "${tmp}/camp_slurm/throw_small_r${r}_${cfg}/metrics.json" ] || fail "no throw_small_r${r}_${cfg} on Slurm"
+    [ -f "${twin}" ] || fail "no twin throw_small_r${r}_${cfg}_off on Slurm"
+    grep -q '"result": "reference"' "${twin}" && grep -q "\"config\": \"${cfg}\"" "${twin}" ||
+      fail "throw_small_r${r}_${cfg}_off is no reference of configuration ${cfg}"
+  done
+done
+for f in stats.json stats.csv summary.csv summary.json; do
+  cmp "${tmp}/camp_local/${f}" "${tmp}/camp_slurm/${f}" ||
+    { diff "${tmp}/camp_local/${f}" "${tmp}/camp_slurm/${f}" >&2; fail "the campaign's ${f} differs between Slurm and saa_sim batch"; }
+done
+(($(grep -c '"saa": "off"' "${tmp}/camp_slurm/stats.json") == 2)) || fail "stats.json has not two SAA-off groups"
+step "12 campaign runs on Slurm; stats.json, stats.csv and the summary byte-identical to saa_sim batch's"
+
+# 4. A task cancelled while it runs, and one that never starts.
 cat >"${tmp}/scen/slow.yaml" <<EOF
 name: slow
 world: ${src}/models/worlds/empty.xml
