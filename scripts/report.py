@@ -4,7 +4,8 @@
 Usage (normally through the wrapper scripts/report, which runs this with /usr/bin/python3):
 
     /usr/bin/python3 scripts/report.py DIR [--baseline BASE_DIR] [--tolerances FILE]
-                                           [--all] [--max-images N] [--saa-sim PATH]
+                                           [--all] [--max-images N] [--by KEY[:BINS]]...
+                                           [--gallery N] [--saa-sim PATH]
 
 DIR is a batch output folder (one sub-folder per run, each with its metrics.json)
 or a single run folder (metrics.json in DIR itself). Writes
@@ -28,6 +29,14 @@ over the run; the rest are listed as links.
 
 Timing (wall time, real-time factor, per-stage p50/p95) is read from each run's
 metrics.json, never from summary.csv/json.
+
+Campaigns: when DIR has stats.json (`saa_sim summarize` writes it), a campaign section
+shows its groups (rates, Wilson intervals, risk ratio), the configurations side by
+side, clearance CDFs with and without SAA (from each run's metrics.json), the envelope
+heat map of `saa_sim stats DIR --by KEY[:BINS]` on two drawn keys (--by, once or twice;
+by default speed_mps:5 and bearing_deg:6 when drawn, else the first two keys drawn),
+the failure taxonomy of each SAA-on group, and a gallery of the SAA-on collisions and
+near misses (the first --gallery N [40] detailed), each linking to its run section.
 
 Exit codes: 0 report written, 2 bad usage or unreadable input (the message names it).
 """
@@ -609,7 +618,7 @@ figcaption { font-size: 0.78em; color: #444; }
 .badge { padding: 0.1em 0.5em; border-radius: 0.3em; }
 .gallery { display: flex; flex-wrap: wrap; gap: 0.6em; } .gallery figure.card { margin: 0; width: 280px; }
 .gallery img { width: 280px; border: 1px solid #999; }
-table.configs td { white-space: nowrap; }
+table.configs td, #campaign-groups td { white-space: nowrap; }
 """
 
 # Counts the images that loaded, for the browser test (tests/report/report_test.sh).

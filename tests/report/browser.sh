@@ -1,3 +1,4 @@
+# shellcheck shell=bash disable=SC2154  # tmp, chromium and python are the caller's
 # Checks shared by the report's browser tests (tests/report/*_test.sh source this file).
 # The caller sets tmp (a scratch folder), chromium, python and a fail MESSAGE function.
 #

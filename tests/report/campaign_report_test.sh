@@ -31,7 +31,7 @@ fail() {
   echo "campaign_report_test: FAIL: $*" >&2
   exit 1
 }
-# shellcheck source=browser.sh
+# shellcheck source=SCRIPTDIR/browser.sh
 . "${src}/tests/report/browser.sh"
 [ -x "${saa_sim}" ] || fail "${saa_sim} is missing (build first)"
 [ -x "${chromium}" ] || fail "${chromium} is missing (scripts/setup installs Debian's chromium)"
