@@ -251,6 +251,7 @@ std::vector<BatchRun> PlanBatch(const BatchCommand& cmd, int* repeat_out) {
         run.draws.push_back(v.key + "=" + value);
       }
       DrawEncounter(sc.encounter, &rng, &run.draws);  // after vary's, so its draws are unchanged
+      DrawPerturb(sc.perturb, &rng, &run.draws);       // after the encounter's, for the same reason
       ExpandRun(f, cmd.sets, run, configs, twins, &runs);  // configurations and twins; validates each
     }
   }

@@ -108,6 +108,7 @@ std::vector<MetricInfo> Build() {
   r.push_back(Info("vehicle", "", "the vehicle config, mass [kg] and principal inertia [kg m^2]"));
   r.push_back(Info("batch", "", "the run's place in its batch: repeat, the values drawn, its configuration and twin"));
   r.push_back(Info("encounter", "", "an encounter's drawn values and the launch or placement derived from them"));
+  r.push_back(Info("perturb", "", "the wind and state error flown (scenario perturb:), and their RMS and peak as seen"));
   r.push_back(Info("exploration", "", "exploration's record: path, replans by trigger, map size, timings"));
   r.push_back(Info("warnings", "", "what the run should know but went on with"));
   r.push_back(Info("provenance", "", "git commit, CPU, GL renderer and MuJoCo version"));

@@ -15,6 +15,7 @@
 #include "sim/flight_stack.h"
 #include "sim/io.h"
 #include "sim/perception.h"
+#include "sim/perturb.h"
 #include "sim/recorder.h"
 #include "sim/schedule.h"
 #include "sim/sense_avoid.h"
@@ -144,21 +145,24 @@ RunResult Simulation::Run(const RunOptions& opt) {
   guidance::MissionGuidance mission(sc.start.p_W, sc.start.yaw, sc.mission.waypoints, sc.mission.limits,
                                     sc.saa.evasive_bandwidth_radps);
   guidance::Guidance& guide = FlownGuidance(exploration.get(), mission);
+  Perturbation perturb(model_.get(), vehicle_.body_id, sc);  // wind and state error; inert without `perturb:`
+  const double control_dt = schedule.steps_per_control() * dt;
 
   std::string crash;
   for (long k = 0; k < schedule.steps() && crash.empty(); ++k) {
     const double t = d->time;
     timeline.Advance(m, d, t, dt);
     if (schedule.control(k)) {
-      const control::BodyState state = ReadState(d, vehicle_);
+      const control::BodyState truth = ReadState(d, vehicle_);
+      const control::BodyState state = perturb.Sense(truth, control_dt);  // what guidance, controller and SAA get
+      perturb.Wind(model_.get(), control_dt);
       if (saa) saa->Act(t, dt, state, guide);
       if (saa && schedule.perception(k)) saa->Frame(d, state, guide.Target(t));
       if (exploration && schedule.depth(k)) {
         exploration->Frame(d, saa ? &saa->renderer() : nullptr, state.p_WB, state.v_WB_W);
       }
       const control::FlatReference ref = guide.Sample(t);
-      recorder.ControlStep(d, t, schedule.steps_per_control() * dt, state, ref, flight.thrust_N(), guide,
-                           schedule.log(k));
+      recorder.ControlStep(d, t, control_dt, truth, ref, flight.thrust_N(), guide, schedule.log(k));
       flight.Control(state, ref);
     }
     flight.Actuate(d);
@@ -167,7 +171,9 @@ RunResult Simulation::Run(const RunOptions& opt) {
     recorder.PhysicsStep(d);
     crash = Divergence(m, d, vehicle_, sc.world_radius_m);
   }
-  return recorder.Finish(d, crash, wall.s(), exploration.get());
+  RunResult result = recorder.Finish(d, crash, wall.s(), exploration.get());
+  if (perturb.enabled()) result.metrics["perturb"] = perturb.Record();
+  return result;
 }
 
 void WriteRunOutputs(const RunResult& result, const std::string& dir) {

@@ -505,6 +505,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     }
   }
   s.encounter = LoadEncounter(top.Raw("encounter"), path, &overridden);
+  s.perturb = LoadPerturb(top.Raw("perturb"), path, &overridden);
   YamlMap metrics = top.Sub("metrics");
   s.metrics.near_miss_m = metrics.GetInRange("near_miss_m", s.metrics.near_miss_m, kTolerance);
   s.metrics.score_perception = metrics.GetBool("score_perception", s.metrics.score_perception);

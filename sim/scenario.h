@@ -17,6 +17,7 @@
 #include "sim/encounter.h"
 #include "sim/events.h"
 #include "sim/noise.h"
+#include "sim/perturb.h"
 
 namespace saa::sim {
 
@@ -146,6 +147,7 @@ struct Scenario {
   MetricsConfig metrics;
   std::vector<VarySpec> vary;
   EncounterSpec encounter;  // encounter: a generated throw or placement, drawn per repeat (sim/encounter.h)
+  PerturbSpec perturb;      // perturb: wind and state error, drawn per run; off unless given (sim/perturb.h)
   double world_radius_m = 200;  // leaving this sphere around the origin is a divergence [m]
   std::vector<std::string> overrides;  // the --set assignments applied
   std::vector<std::string> warnings;   // what the run should know but may go on with (stderr, metrics.json)

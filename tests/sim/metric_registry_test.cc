@@ -38,9 +38,9 @@ TEST(MetricRegistry, EveryWrittenFieldIsRegisteredAndEveryRegisteredOneIsWritten
   const std::set<std::string> registered = RegistryMetrics();
   std::set<std::string> written;
   // Short flights: a second of each is enough to write every field (an encounter's
-  // record comes from a campaign scenario).
+  // record comes from a campaign scenario, the perturbations' from a test scenario).
   for (const char* scenario : {"scenarios/waypoints.yaml", "scenarios/noisy_tree.yaml", "scenarios/explore_city.yaml",
-                               "scenarios/campaigns/throw_hover.yaml"}) {
+                               "scenarios/campaigns/throw_hover.yaml", "tests/data/scenarios/perturbed_hover.yaml"}) {
     Simulation sim(LoadScenario(kSrc + "/" + scenario));
     RunResult r = sim.Run(1.0);
     r.metrics["batch"] = {{"repeat", 0}, {"drawn", nlohmann::json::array()}};  // as batch and run --batch-repeat add
