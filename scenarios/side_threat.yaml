@@ -24,4 +24,9 @@ saa:
   avoid: {bubble_radius_m: 3.0}
 events:
   - {t_s: 2.67, launch: box, position: [5.0, 6.0, 2.0], velocity: [0, -2.0, 0], spin_dps: [30, 0, 60], lift_s: 6.0}
+# Each batch repeat draws where the box crosses the path (0.3 m either way) and
+# its speed, so the bearing and closing speed change a little.
+vary:
+  - {key: events.0.position.0, range: [4.7, 5.3]}
+  - {key: events.0.velocity.1, range: [-2.1, -1.9]}
 pass: {no_collision: true, reach_goal: true}

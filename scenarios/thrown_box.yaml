@@ -32,4 +32,11 @@ saa:
   avoid: {bubble_radius_m: 3.0}
 events:
   - {t_s: 2.0, launch: box, position: [7.0, 0.2, 2.0], velocity: [-2.0, 0, 0], spin_dps: [0, 40, 90], lift_s: 5.0}
+# Each batch repeat draws the throw line's offset and height and the speed around
+# the numbers above; head-on (y = 0) keeps only millimetres, so the offset stays
+# on the measured side.
+vary:
+  - {key: events.0.position.1, range: [0.2, 0.35]}
+  - {key: events.0.position.2, range: [1.9, 2.1]}
+  - {key: events.0.velocity.0, range: [-2.1, -1.9]}
 pass: {no_collision: true, reach_goal: true}

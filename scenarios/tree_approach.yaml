@@ -24,4 +24,11 @@ saa:
   enabled: true
   perception_hz: 10
   latency_s: 0.05
+# The tree is placed where the world has it (6 m along the line, on it); each batch
+# repeat draws it up to 0.5 m along and 0.15 m across (`vary:` applies to batches
+# only, so `saa_sim run` flies the paper's geometry).
+encounter: {kind: place, object: tree, along_m: 6, cross_m: 0}
+vary:
+  - {key: encounter.along_m, range: [5.5, 6.5]}
+  - {key: encounter.cross_m, range: [-0.15, 0.15]}
 pass: {no_collision: true, reach_goal: true}
