@@ -21,7 +21,7 @@ constexpr Bound kDirectionDeg{-360, 360, "[deg] at most one turn either way"};
 constexpr Bound kGustSigma{0, 10, "[m/s] per axis; the Dryden model's severe low-altitude turbulence is about 3 m/s"};
 constexpr Bound kTau{1e-2, 1e3, "[s] correlation time: from a few control steps to longer than any run"};
 constexpr Bound kDensity{0, 2, "[kg/m^3] air: 1.225 at sea level (ISA), under 1.6 anywhere on Earth; 0 turns drag off"};
-constexpr Bound kPosSigma{0, 10, "[m] per axis: uncorrected GNSS is 1-3 m; past 10 m no estimate can fly near obstacles"};
+constexpr Bound kPosSigma{0, 10, "[m] per axis: uncorrected GNSS is 1-3 m; past 10 m no estimate flies near obstacles"};
 constexpr Bound kVelSigma{0, 10, "[m/s] per axis: past 10 m/s the error exceeds the vehicle's speed"};
 constexpr Bound kPosBias{-10, 10, "[m] per axis, as the sigma"};
 constexpr Bound kVelBias{-10, 10, "[m/s] per axis, as the sigma"};

@@ -57,7 +57,7 @@ struct PerturbParam {
 struct PerturbSpec {
   bool wind = false;         // a `wind:` block was given
   bool state_noise = false;  // a `state_noise:` block was given
-  std::map<std::string, PerturbParam> params;  // by "wind.speed_mps", "state_noise.tau_s", ...; every key of a given block
+  std::map<std::string, PerturbParam> params;  // "wind.speed_mps", "state_noise.tau_s", ...: every key of a given block
   bool enabled() const { return wind || state_noise; }
 };
 

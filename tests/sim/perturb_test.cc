@@ -118,7 +118,7 @@ TEST(Perturb, MujocoPushesTheVehicleWithTheInertiaBoxDragAndShieldsWorldBodies) 
   const int box = mj_name2id(m, mjOBJ_BODY, "box");
   ASSERT_GT(box, 0);
   const int adr = m->jnt_dofadr[m->body_jntadr[box]];
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(d->qfrc_passive[adr + i], 0.0) << "the thrown box is shielded (dof " << i << ")";
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(d->qfrc_passive[adr + i], 0.0) << "the thrown box is shielded, dof " << i;
   mj_deleteData(d);
 }
 
@@ -171,8 +171,8 @@ TEST(Perturb, GustsAreAStationaryGaussMarkovProcess) {
 }
 
 TEST(Perturb, StateErrorIsReproducibleMovesTheFlightAndLeavesTheRecorderTheTruth) {
-  const std::vector<std::string> noise = {"perturb.state_noise.pos_sigma_x_m=0.05", "perturb.state_noise.vel_sigma_y_mps=0.1",
-                                          "perturb.state_noise.tau_s=0.3"};
+  const std::vector<std::string> noise = {"perturb.state_noise.pos_sigma_x_m=0.05",
+                                          "perturb.state_noise.vel_sigma_y_mps=0.1", "perturb.state_noise.tau_s=0.3"};
   auto fly = [&](std::vector<std::string> sets) { return Simulation(Hover(sets)).Run(4.0); };
   const RunResult a = fly(noise), b = fly(noise), clean = fly({});
   EXPECT_EQ(MaxDistance(a, b), 0.0);       // same seed, same flight
@@ -234,13 +234,13 @@ TEST_F(PerturbBadInput, ValuesOutsideTheirBoundsAndUnknownKeysAreInputErrorsNami
       ADD_FAILURE() << set << " was accepted";
     } catch (const InputError& e) {
       const std::string key = set.substr(0, set.find('='));
-      EXPECT_NE(std::string(e.what()).find("perturb"), std::string::npos) << set << ": " << e.what();
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << set << ": " << e.what();
       EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << set << ": " << e.what();
     }
   }
   // The program: exit 2, one line naming the key, no output.
-  const auto [code, text] =
-      saa::testing::RunSaaSim("run " + kHover + " --out " + (dir_ / "out").string() + " --set perturb.wind.speed_mps=-3");
+  const auto [code, text] = saa::testing::RunSaaSim("run " + kHover + " --out " + (dir_ / "out").string() +
+                                                    " --set perturb.wind.speed_mps=-3");
   EXPECT_EQ(code, 2) << text;
   EXPECT_NE(text.find("perturb.wind.speed_mps"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(dir_ / "out" / "metrics.json"));
