@@ -9,6 +9,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/core/utils/logger.hpp>
 
 #include "sim/batch.h"
 #include "sim/campaign_stats.h"
@@ -52,6 +53,9 @@ int main(int argc, char** argv) {
   // One llvmpipe thread unless the caller says otherwise: the 320x240 views gain
   // nothing from more (measured), and two runs on two cores must not oversubscribe.
   setenv("LP_NUM_THREADS", "1", /*overwrite=*/0);
+  // Bad input is one line of ours: OpenCV's own warnings (imread on a file it cannot
+  // decode) would make it two.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   CLI::App app{"saa_sim: stereo sense-and-avoid quadrotor testbed (MuJoCo + OSMesa)"};
   app.require_subcommand(1);
 

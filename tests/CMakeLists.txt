@@ -17,6 +17,12 @@ foreach(src IN LISTS SAA_TESTS)
     set(lib saa_simlib)
   endif()
   target_link_libraries(${name} PRIVATE ${lib} opencv_calib3d opencv_imgcodecs GTest::gtest_main)
+  if(SAA_SANITIZE)
+    # The tests' own code is thin (the work is in the libraries, still -O1): with the
+    # sanitizers, -O0 compiles it in about half the time, which keeps the sanitized stage
+    # of scripts/test inside CI's budget.
+    target_compile_options(${name} PRIVATE -O0)
+  endif()
   target_compile_definitions(${name} PRIVATE SAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              SAA_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
@@ -31,6 +37,9 @@ foreach(src IN LISTS SAA_TESTS)
 endforeach()
 
 file(GLOB SAA_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cc)
+if(SAA_SANITIZE)
+  set(SAA_BENCHES "")  # timings of a sanitized build mean nothing: not built there
+endif()
 foreach(src IN LISTS SAA_BENCHES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -247,6 +248,20 @@ TEST_F(HostileStereo, UnwritableOutputWritesNothing) {
     EXPECT_EQ(o.code, 2) << args << ": " << o.err;
     EXPECT_NE(o.err.find(needle), std::string::npos) << o.err;
     EXPECT_FALSE(fs::exists(dir_ / "d.png")) << "partial output for " << args;
+  }
+}
+
+// A missing file, a folder, or bytes no decoder knows: one line of ours (OpenCV's own
+// warnings about them would be a second).
+TEST_F(HostileStereo, UnreadableImageIsOneLineOfBadInput) {
+  std::ofstream(dir_ / "not.png") << "not an image";
+  for (const fs::path& left : {dir_ / "absent.png", dir_ / "not.png", dir_}) {
+    const Outcome o = Exec("stereo --left " + left.string() + " --right " + (dir_ / "r.png").string() + " --out " +
+                           (dir_ / "d.png").string());
+    EXPECT_EQ(o.code, 2) << left << ": " << o.err;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+    EXPECT_NE(o.err.find("--left"), std::string::npos) << o.err;
+    EXPECT_FALSE(fs::exists(dir_ / "d.png"));
   }
 }
 
