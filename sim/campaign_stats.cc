@@ -19,6 +19,8 @@ namespace saa::sim {
 namespace fs = std::filesystem;
 namespace {
 
+constexpr const char* kFailureClasses[] = {"unobservable", "undetected", "late", "avoidance"};
+
 using GroupKey = std::tuple<std::string, std::string, std::string>;  // scenario, config, saa
 using Groups = std::map<GroupKey, std::vector<const CampaignRun*>>;
 
@@ -34,7 +36,8 @@ nlohmann::json Pair(const stats::Interval& i) { return nlohmann::json::array({i.
 
 // Counts of one set of runs (crashes apart).
 struct Counts {
-  int n = 0, crashes = 0, collisions = 0, near_misses = 0, goals = 0;
+  int n = 0, crashes = 0, collisions = 0, near_misses = 0, goals = 0, observable = 0;
+  std::map<std::string, int> classes;  // failure_class -> runs
   std::vector<double> clearance;  // [m], finite ones
 };
 
@@ -49,6 +52,8 @@ Counts Count(const std::vector<const CampaignRun*>& runs) {
     c.collisions += r->collided;
     c.near_misses += r->near_miss;
     c.goals += r->goal_reached;
+    c.observable += r->observable;
+    if (!r->failure_class.empty()) ++c.classes[r->failure_class];
     if (std::isfinite(r->min_clearance_m)) c.clearance.push_back(r->min_clearance_m);
   }
   return c;
@@ -133,6 +138,8 @@ std::vector<CampaignRun> LoadCampaignRuns(const std::string& dir) {
                             : std::numeric_limits<double>::quiet_NaN();
     r.near_miss = r.collided || (std::isfinite(r.min_clearance_m) && r.min_clearance_m < near_m);
     r.goal_reached = m.value("goal_reached", false) == true;
+    r.observable = m.value("observable", false) == true;
+    r.failure_class = m.contains("failure_class") && m["failure_class"].is_string() ? m["failure_class"].get<std::string>() : "";
     r.draw = m.contains("seed") ? m["seed"].dump() : "";
     if (batch.is_object() && batch.contains("drawn") && batch["drawn"].is_array()) {
       for (const auto& d : batch["drawn"]) {
@@ -162,6 +169,16 @@ nlohmann::json CampaignGroups(const std::vector<CampaignRun>& runs) {
     g["goal_rate"] = Num(c.n ? static_cast<double>(c.goals) / c.n : std::numeric_limits<double>::quiet_NaN());
     g["risk_ratio"] = nullptr;
     g["risk_ratio_ci95"] = nullptr;
+    // The failure taxonomy: what SAA-on runs' collisions and near misses failed at first.
+    g["observable"] = nullptr;
+    g["observable_rate"] = nullptr;
+    g["taxonomy"] = nullptr;
+    if (saa == "on") {
+      g["observable"] = c.observable;
+      g["observable_rate"] = Num(c.n ? static_cast<double>(c.observable) / c.n : std::numeric_limits<double>::quiet_NaN());
+      nlohmann::json& t = g["taxonomy"];
+      for (const char* k : kFailureClasses) t[k] = c.classes.count(k) ? c.classes.at(k) : 0;
+    }
     const auto twins = groups.find({scenario, config, "off"});
     if (saa == "on" && twins != groups.end()) {
       const Counts t = Count(twins->second);
@@ -197,7 +214,13 @@ void WriteCampaignStats(const std::string& dir) {
                                       "goal_rate",
                                       "risk_ratio",
                                       "risk_ratio_ci95_lo",
-                                      "risk_ratio_ci95_hi"};
+                                      "risk_ratio_ci95_hi",
+                                      "observable",
+                                      "observable_rate",
+                                      "taxonomy.unobservable",
+                                      "taxonomy.undetected",
+                                      "taxonomy.late",
+                                      "taxonomy.avoidance"};
   std::ostringstream csv;
   for (size_t i = 0; i < std::size(kCols); ++i) csv << (i ? "," : "") << kCols[i];
   csv << "\n";
@@ -212,6 +235,12 @@ void WriteCampaignStats(const std::string& dir) {
           v = pair.is_array() ? pair[s == "_lo" ? 0 : 1] : nlohmann::json(nullptr);
           k.clear();
         }
+      }
+      const size_t dot = k.find('.');
+      if (dot != std::string::npos) {  // a count inside an object (taxonomy.late)
+        const nlohmann::json& o = g[k.substr(0, dot)];
+        v = o.is_object() && o.contains(k.substr(dot + 1)) ? o[k.substr(dot + 1)] : nlohmann::json(nullptr);
+        k.clear();
       }
       if (!k.empty()) v = g.contains(k) ? g[k] : nlohmann::json(nullptr);
       csv << (i ? "," : "") << Cell(v);

@@ -26,6 +26,8 @@ struct CampaignRun {
   bool near_miss = false;      // collided, or min clearance under near_miss_m
   double min_clearance_m = 0;  // collisions count as 0 [m]; NaN when unknown
   bool goal_reached = false;
+  bool observable = false;    // SAA on: the obstacle showed in a view before the event (sim/taxonomy.h)
+  std::string failure_class;  // SAA on, collision or near miss: unobservable, undetected, late or avoidance
   std::string draw;                          // seed and drawn values: equal on the same draw
   std::map<std::string, std::string> drawn;  // batch.drawn, key -> value
 };

@@ -337,4 +337,43 @@ std::vector<ObstacleInfo> GroundTruth::Obstacles(const mjData* d) const {
   return out;
 }
 
+std::vector<int> GroundTruth::ObstaclesInBox(const mjData* d, const Eigen::Isometry3d& X_WBox,
+                                             const Eigen::Vector3d& half_m) const {
+  const fcl::Boxd box(2 * half_m);
+  fcl::Transform3d X = fcl::Transform3d::Identity();
+  X.linear() = X_WBox.linear();
+  X.translation() = X_WBox.translation();
+  const double rbound_m = half_m.norm();
+  std::vector<int> out;
+  for (const Shape& s : obstacles_) {
+    const Posed p = Pose(s, d);
+    if ((p.X_WG.translation() - X.translation()).norm() > s.rbound_m + rbound_m) continue;
+    if (Distance(box, X, *s.fcl, p.X_WG).distance_m <= 0) out.push_back(s.geom_id);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+double GroundTruth::HorizontalReach(const mjData* d, const std::vector<int>& geoms, const Eigen::Vector3d& p_W) const {
+  double reach = -kInf;
+  for (const auto* list : {&vehicle_, &obstacles_}) {
+    for (const Shape& s : *list) {
+      if (std::find(geoms.begin(), geoms.end(), s.geom_id) == geoms.end()) continue;
+      const fcl::Transform3d X_WG = PoseOf(d, s.geom_id);
+      for (int deg = 0; deg < 360; ++deg) {
+        const Eigen::Vector3d n_W(std::cos(deg * M_PI / 180), std::sin(deg * M_PI / 180), 0);
+        reach = std::max(reach, n_W.dot(X_WG.translation() - p_W) + Reach(s, X_WG.linear(), n_W));
+      }
+    }
+  }
+  return reach;
+}
+
+std::vector<int> GroundTruth::VehicleGeoms() const {
+  std::vector<int> out;
+  for (const Shape& s : vehicle_) out.push_back(s.geom_id);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 }  // namespace saa::sim

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
 namespace saa::sim {
@@ -70,6 +71,18 @@ class GroundTruth {
   // Every collision geom outside the vehicle, planes included, at the poses in d,
   // in geom id order.
   std::vector<ObstacleInfo> Obstacles(const mjData* d) const;
+
+  // The non-plane obstacle geoms that touch or reach into the box of half-sizes
+  // half_m posed at X_WBox, in geom id order.
+  std::vector<int> ObstaclesInBox(const mjData* d, const Eigen::Isometry3d& X_WBox, const Eigen::Vector3d& half_m) const;
+
+  // How far the shapes of geoms (vehicle or non-plane obstacle geoms; others are
+  // skipped) reach horizontally from p_W: the largest n . (x - p_W) over their points
+  // x and horizontal unit directions n, sampled every degree [m].
+  double HorizontalReach(const mjData* d, const std::vector<int>& geoms, const Eigen::Vector3d& p_W) const;
+
+  // The vehicle's collision geoms, in geom id order.
+  std::vector<int> VehicleGeoms() const;
 
  private:
   std::vector<internal::GeomShape> vehicle_;    // the vehicle's collision geoms

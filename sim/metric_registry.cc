@@ -95,6 +95,16 @@ std::vector<MetricInfo> Build() {
   r.push_back(Info("perception_frames", "", "perception frames processed (dropped ones included)"));
   r.push_back(Info("dropped_frames", "", "perception frames lost (noise.drop_prob)"));
   r.push_back(Info("first_avoid_time_s", "s", "the first avoid or brake command (null if none)"));
+  // Failure taxonomy (SAA on; sim/taxonomy.h).
+  r.push_back(Info("observable", "",
+                   "the encounter's object (else the obstacle of the first event) showed >= 20 px in a view within "
+                   "the matcher's depth range before its closest approach or the first collision (null: no obstacle)"));
+  r.push_back(Info("failure_class", "",
+                   "a collision's or near miss's first event: unobservable, undetected, late or avoidance (null: "
+                   "neither)"));
+  r.push_back(Info("taxonomy", "",
+                   "the taxonomy's evidence: the obstacles, event and its time, first seen and first detected "
+                   "times, vehicle radius, half-extent, r_c and t_min [m, s]"));
   r.push_back(Info("stereo_density_pct", "%", "pixels with a valid disparity, mean over scored frames"));
   r.push_back(Info("noise_cells_injected", "", "occupied cells of the noisy frames absent from their shadow pass"));
   r.push_back(Info("min_ground_clearance_m", "m", "lowest height of the vehicle's shape above the ground"));

@@ -26,6 +26,7 @@ Recorder::Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc,
       sc_(sc),
       truth_(truth),
       saa_metrics_(sc.metrics.near_miss_m, sc.saa.params.avoid.bubble_radius_m),
+      taxonomy_(m, vehicle.body_id, sc, truth, d),
       obstacles_(nlohmann::json::array()) {
   for (const ObstacleInfo& o : truth.Obstacles(d)) {
     // Moving: the geom hangs on a body with joints or a mocap body (events move those),
@@ -58,6 +59,7 @@ void Recorder::ControlStep(const mjData* d, double t, double dt, const control::
   const Clearance c = truth_.Compute(d);
   saa_metrics_.AddClearance(t, dt, c, truth_.PointDistance(d, s.p_WB),
                             c.nearest_geom >= 0 ? GeomName(m_, c.nearest_geom) : "", log_tick);
+  if (sc_.saa.enabled) taxonomy_.ControlStep(t, c);
   if (!log_tick) return;
   TrajectorySample row;
   row.t = t;
@@ -83,7 +85,7 @@ void Recorder::PhysicsStep(const mjData* d) {
     if (v2) std::swap(g1, g2);
     now.insert({g1, g2});
     if (touching_.count({g1, g2})) continue;
-    Contact e{d->time, GeomName(m_, g1), GeomName(m_, g2)};
+    Contact e{d->time, GeomName(m_, g1), GeomName(m_, g2), g2};
     (m_->geom_type[g2] == mjGEOM_PLANE ? ground_contacts_ : collisions_).push_back(e);
   }
   touching_.swap(now);
@@ -146,6 +148,10 @@ RunResult Recorder::Finish(const mjData* d, const std::string& crash, double wal
   j["saa_enabled"] = sc_.saa.enabled;
   if (sc_.encounter.enabled()) j["encounter"] = sc_.encounter.record;
   saa_metrics_.Write(j, sc_.saa.enabled);
+  if (sc_.saa.enabled) {
+    taxonomy_.Write(j, d, collisions_.empty() ? std::nullopt
+                                             : std::optional(std::pair(collisions_.front().t, collisions_.front().other_geom_id)));
+  }
   res.clearance_csv = saa_metrics_.ClearanceCsv();
   res.decisions_csv = saa_metrics_.DecisionsCsv();
   res.obstacles = std::move(obstacles_);

@@ -16,6 +16,7 @@
 #include "sim/runner.h"
 #include "sim/saa_metrics.h"
 #include "sim/scenario.h"
+#include "sim/taxonomy.h"
 #include "sim/world.h"
 
 namespace saa::sim {
@@ -28,6 +29,7 @@ class Recorder {
   Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc, const GroundTruth& truth, const mjData* d);
 
   SaaMetrics& saa_metrics() { return saa_metrics_; }
+  Taxonomy& taxonomy() { return taxonomy_; }
 
   // A control step at time t lasting dt [s]: tracking error, tilt, the goal, ground-truth
   // clearance, and on a log tick a trajectory row (thrust_N: the rotors' actual thrust).
@@ -45,6 +47,7 @@ class Recorder {
   struct Contact {
     double t = 0;  // onset [s]
     std::string vehicle_geom, other_geom;
+    int other_geom_id = -1;
   };
   std::vector<std::string> FailedCriteria(const nlohmann::json& j) const;
 
@@ -53,6 +56,7 @@ class Recorder {
   const Scenario& sc_;
   const GroundTruth& truth_;
   SaaMetrics saa_metrics_;
+  Taxonomy taxonomy_;  // failure taxonomy of SAA-on runs (sim/taxonomy.h)
   nlohmann::json obstacles_;                // obstacles.json
   std::vector<TrajectorySample> trajectory_;  // at log_hz
   std::vector<Contact> collisions_, ground_contacts_;

@@ -138,7 +138,10 @@ RunResult Simulation::Run(const RunOptions& opt) {
   FlightStack flight(vehicle_, sc.gains, dt);
   Recorder recorder(m, vehicle_, sc, *ground_truth_, d);
   std::unique_ptr<SenseAvoid> saa;
-  if (sc.saa.enabled) saa = std::make_unique<SenseAvoid>(m, vehicle_, sc, opt, &recorder.saa_metrics());
+  if (sc.saa.enabled) {
+    saa = std::make_unique<SenseAvoid>(m, vehicle_, sc, opt, &recorder.saa_metrics());
+    saa->set_taxonomy(&recorder.taxonomy());
+  }
   std::unique_ptr<Exploration> exploration;
   if (sc.explore.enabled) exploration = std::make_unique<Exploration>(m, sc, *ground_truth_, *exploration_truth_);
   guidance::MissionGuidance mission(sc.start.p_W, sc.start.yaw, sc.mission.waypoints, sc.mission.limits,

@@ -36,6 +36,7 @@ void SenseAvoid::Frame(mjData* d, const control::BodyState& s, const Eigen::Vect
   const bool images = diagnostics_ != nullptr;
   PerceptionFrame f = perception_.Process(d, s.R_WB, s.p_WB, target_W, scorer_.ScoreNext(), images);
   scorer_.Score(&f, images);
+  if (taxonomy_) taxonomy_->Frame(d, perception_.rigs(), f);
   metrics_.AddFrame(f);
   if (f.dropped) return;
   if (images && (opt_.images == ImageMode::kEvery || f.decision.avoid.kind != avoid::AvoidKind::kContinue)) {

@@ -17,6 +17,7 @@
 #include "sim/saa_metrics.h"
 #include "sim/scenario.h"
 #include "sim/scorer.h"
+#include "sim/taxonomy.h"
 #include "sim/world.h"
 
 namespace saa::sim {
@@ -34,6 +35,8 @@ class SenseAvoid {
   void AfterStep(const mjData* d) { perception_.RecordState(d); }
 
   Renderer& renderer() { return perception_.renderer(); }
+  // Where each frame goes after its decision for the failure taxonomy (null: nowhere).
+  void set_taxonomy(Taxonomy* t) { taxonomy_ = t; }
 
  private:
   const Scenario& sc_;
@@ -42,6 +45,7 @@ class SenseAvoid {
   Perception perception_;
   Scorer scorer_;
   std::unique_ptr<Diagnostics> diagnostics_;  // when images are asked for
+  Taxonomy* taxonomy_ = nullptr;              // off the decision path, like the scorer
   std::deque<std::pair<double, Decision>> pending_;  // (when it acts [s], decision), oldest first
 };
 

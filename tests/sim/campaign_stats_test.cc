@@ -103,6 +103,43 @@ TEST_F(CampaignStats, GroupsHoldRatesIntervalsAndTheRiskRatio) {
   EXPECT_EQ(first.rfind("throw,,off,20,0,15,0.75,", 0), 0u) << first;
 }
 
+TEST_F(CampaignStats, SaaOnGroupsCountTheFailureTaxonomy) {
+  const fs::path d = Campaign("a", 5);
+  // The five collisions of the SAA-on group, one class each (two late); 12 of the
+  // 20 runs observable. The twins carry no taxonomy.
+  const char* classes[] = {"unobservable", "undetected", "late", "late", "avoidance"};
+  for (int i = 0; i < 20; ++i) {
+    char id[32];
+    std::snprintf(id, sizeof id, "throw_r%02d", i);
+    const fs::path f = d / id / "metrics.json";
+    nlohmann::json m = Read(f);
+    m["observable"] = i < 12;
+    m["failure_class"] = i < 5 ? nlohmann::json(classes[i]) : nlohmann::json(nullptr);
+    std::ofstream(f) << m.dump(2);
+  }
+  ASSERT_NE(Exec("summarize " + d.string()).first, 2);
+  const nlohmann::json s = Read(d / "stats.json");
+  const nlohmann::json& off = s["groups"][0];
+  const nlohmann::json& on = s["groups"][1];
+  EXPECT_EQ(on["observable"], 12);
+  EXPECT_DOUBLE_EQ(on["observable_rate"].get<double>(), 0.6);
+  EXPECT_EQ(on["taxonomy"], nlohmann::json({{"unobservable", 1}, {"undetected", 1}, {"late", 2}, {"avoidance", 1}}));
+  EXPECT_TRUE(off["taxonomy"].is_null());
+  EXPECT_TRUE(off["observable"].is_null());
+  std::ifstream csv(d / "stats.csv");
+  std::string header, row_off, row_on;
+  std::getline(csv, header);
+  std::getline(csv, row_off);
+  std::getline(csv, row_on);
+  const std::string tail = ",observable,observable_rate,taxonomy.unobservable,taxonomy.undetected,taxonomy.late,"
+                           "taxonomy.avoidance";
+  ASSERT_GE(header.size(), tail.size());
+  EXPECT_EQ(header.substr(header.size() - tail.size()), tail) << header;
+  const std::string on_tail = ",12,0.6,1,1,2,1", off_tail = ",,,,,,";
+  EXPECT_EQ(row_on.substr(row_on.size() - on_tail.size()), on_tail) << row_on;
+  EXPECT_EQ(row_off.substr(row_off.size() - off_tail.size()), off_tail) << row_off;
+}
+
 TEST_F(CampaignStats, BreakdownByADrawnKey) {
   const fs::path d = Campaign("a", 5);
   const auto [code, text] = Exec("stats " + d.string() + " --by speed_mps:2");
