@@ -15,8 +15,8 @@
 // Visibility is counted with rays (mj_ray), not a segmentation render: one ray per
 // stride x stride block of the matcher's valid pixels, cast against the geom groups
 // the cameras show, each hit standing for stride^2 pixels; it needs no GL context,
-// costs a few milliseconds a frame, and runs only while an obstacle that has not
-// been seen yet is within range.
+// costs a fraction of the frame's rendering (tests/bench/render_bench.cc), and runs
+// only while an obstacle that has not been seen yet is within range.
 #pragma once
 
 #include <map>
@@ -84,7 +84,7 @@ std::map<int, double> VisiblePixels(const mjModel* m, const mjData* d, int cam_i
 struct TaxonomyParams {
   double min_pixels = 20;  // "shows" means at least this many pixels in one view
   // One ray per 4 x 4 pixels: 16 px a hit, so 20 px takes two hits; about 3,300 rays
-  // per view, a few ms per frame, against ~100 ms of rendering and stereo.
+  // per view, within 5 % of the rendered count on the test view.
   int ray_stride_px = 4;
   predict::EvasiveParams evasive;  // the evasive reference t_min is measured with
 };

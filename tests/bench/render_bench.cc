@@ -1,7 +1,10 @@
 // Off-screen render cost: one 320x240 camera view, and one
-// perception frame (a scene update and the six stereo views, gray only).
+// perception frame (a scene update and the six stereo views, gray only); and the
+// failure taxonomy's visibility rays (sim/taxonomy.h) for the three left views of a
+// frame, against that frame's rendering timed in the same loop (ratio_vs_frame).
 // The world is inline for now: a ground plane with 1 m render grid spacing and
 // procedurally textured trees and crates around the drone.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,12 +14,15 @@
 #include <string>
 #include <vector>
 
+#include <chrono>
+
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
 
 #include "sim/render/gl_context.h"
 #include "sim/render/renderer.h"
 #include "sim/render/rig_discovery.h"
+#include "sim/taxonomy.h"
 
 namespace saa::sim {
 namespace {
@@ -139,6 +145,35 @@ void BM_SixViews(benchmark::State& state) {
       2.0 * w.rigs.size(), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_SixViews)->Name("render/six_views")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_TaxonomyRays(benchmark::State& state) {
+  World& w = TheWorld();
+  const SaaParams params;
+  double rays_ms = 0, frame_ms = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const RigBinding& b : w.rigs) {
+      const geometry::PinholeCamera& c = b.rig.camera;
+      const auto px = VisiblePixels(w.m, w.d, b.cam_l, c, MatcherRegion(c, params.stereo),
+                                    MatcherDepthRange(b.rig, params), TaxonomyParams{}.ray_stride_px);
+      benchmark::DoNotOptimize(px.size());
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    w.renderer->UpdateScene(w.d);
+    for (const RigBinding& b : w.rigs) {
+      for (int cam : {b.cam_l, b.cam_r}) {
+        RenderedView v = w.renderer->RenderCamera(cam, false, false);
+        benchmark::DoNotOptimize(v.gray.data);
+      }
+    }
+    const auto t2 = std::chrono::steady_clock::now();
+    rays_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    frame_ms += std::chrono::duration<double, std::milli>(t2 - t1).count();
+  }
+  state.counters["rays_ms"] = rays_ms / static_cast<double>(state.iterations());
+  state.counters["ratio_vs_frame"] = rays_ms / std::max(frame_ms, 1e-9);
+}
+BENCHMARK(BM_TaxonomyRays)->Name("taxonomy/rays_vs_six_views")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace saa::sim
