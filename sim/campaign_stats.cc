@@ -72,6 +72,19 @@ void RateFields(const Counts& c, nlohmann::json* g) {
   (*g)["near_miss_ci95"] = c.n ? Pair(stats::Wilson(c.near_misses, c.n)) : nlohmann::json(nullptr);
 }
 
+// The failure taxonomy of SAA-on runs (null for SAA-off ones): how many were
+// observable, and what their collisions and near misses failed at first.
+void TaxonomyFields(const Counts& c, bool saa_on, nlohmann::json* g) {
+  (*g)["observable"] = nullptr;
+  (*g)["observable_rate"] = nullptr;
+  (*g)["taxonomy"] = nullptr;
+  if (!saa_on) return;
+  (*g)["observable"] = c.observable;
+  (*g)["observable_rate"] = Num(c.n ? static_cast<double>(c.observable) / c.n : std::numeric_limits<double>::quiet_NaN());
+  nlohmann::json& t = (*g)["taxonomy"];
+  for (const char* k : kFailureClasses) t[k] = c.classes.count(k) ? c.classes.at(k) : 0;
+}
+
 std::string Cell(const nlohmann::json& v) {
   if (v.is_null()) return "";
   if (v.is_string())
@@ -169,16 +182,7 @@ nlohmann::json CampaignGroups(const std::vector<CampaignRun>& runs) {
     g["goal_rate"] = Num(c.n ? static_cast<double>(c.goals) / c.n : std::numeric_limits<double>::quiet_NaN());
     g["risk_ratio"] = nullptr;
     g["risk_ratio_ci95"] = nullptr;
-    // The failure taxonomy: what SAA-on runs' collisions and near misses failed at first.
-    g["observable"] = nullptr;
-    g["observable_rate"] = nullptr;
-    g["taxonomy"] = nullptr;
-    if (saa == "on") {
-      g["observable"] = c.observable;
-      g["observable_rate"] = Num(c.n ? static_cast<double>(c.observable) / c.n : std::numeric_limits<double>::quiet_NaN());
-      nlohmann::json& t = g["taxonomy"];
-      for (const char* k : kFailureClasses) t[k] = c.classes.count(k) ? c.classes.at(k) : 0;
-    }
+    TaxonomyFields(c, saa == "on", &g);
     const auto twins = groups.find({scenario, config, "off"});
     if (saa == "on" && twins != groups.end()) {
       const Counts t = Count(twins->second);
@@ -342,6 +346,7 @@ int RunStatsCommand(const StatsCommand& cmd) {
         {"scenario", std::get<0>(cell.first)}, {"config", std::get<1>(cell.first)}, {"saa", std::get<2>(cell.first)}};
     for (size_t i = 0; i < bys.size(); ++i) row[bys[i].key] = cell.second[i];
     RateFields(c, &row);
+    TaxonomyFields(c, std::get<2>(cell.first) == "on", &row);
     rows.push_back(row);
     std::printf("%-28s", GroupName(cell.first).c_str());
     for (const auto& l : cell.second) std::printf(" %-22s", l.c_str());

@@ -138,6 +138,17 @@ TEST_F(CampaignStats, SaaOnGroupsCountTheFailureTaxonomy) {
   const std::string on_tail = ",12,0.6,1,1,2,1", off_tail = ",,,,,,";
   EXPECT_EQ(row_on.substr(row_on.size() - on_tail.size()), on_tail) << row_on;
   EXPECT_EQ(row_off.substr(row_off.size() - off_tail.size()), off_tail) << row_off;
+  // The breakdown counts it per cell: all five collisions are at speeds 1-2 m/s.
+  ASSERT_EQ(Exec("stats " + d.string() + " --by speed_mps:2").first, 0);
+  for (const auto& cell : Read(d / "stats_by.json")["cells"]) {
+    if (cell["saa"] != "on") {
+      EXPECT_TRUE(cell["taxonomy"].is_null()) << cell.dump();
+      continue;
+    }
+    const bool slow = cell["encounter.speed_mps"] == "[1, 3.375)";
+    EXPECT_EQ(cell["taxonomy"]["late"], slow ? 2 : 0) << cell.dump();
+    EXPECT_EQ(cell["observable"], slow ? 10 : 2) << cell.dump();
+  }
 }
 
 TEST_F(CampaignStats, BreakdownByADrawnKey) {
