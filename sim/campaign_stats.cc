@@ -80,7 +80,8 @@ void TaxonomyFields(const Counts& c, bool saa_on, nlohmann::json* g) {
   (*g)["taxonomy"] = nullptr;
   if (!saa_on) return;
   (*g)["observable"] = c.observable;
-  (*g)["observable_rate"] = Num(c.n ? static_cast<double>(c.observable) / c.n : std::numeric_limits<double>::quiet_NaN());
+  (*g)["observable_rate"] =
+      Num(c.n ? static_cast<double>(c.observable) / c.n : std::numeric_limits<double>::quiet_NaN());
   nlohmann::json& t = (*g)["taxonomy"];
   for (const char* k : kFailureClasses) t[k] = c.classes.count(k) ? c.classes.at(k) : 0;
 }
@@ -152,7 +153,9 @@ std::vector<CampaignRun> LoadCampaignRuns(const std::string& dir) {
     r.near_miss = r.collided || (std::isfinite(r.min_clearance_m) && r.min_clearance_m < near_m);
     r.goal_reached = m.value("goal_reached", false) == true;
     r.observable = m.value("observable", false) == true;
-    r.failure_class = m.contains("failure_class") && m["failure_class"].is_string() ? m["failure_class"].get<std::string>() : "";
+    r.failure_class = m.contains("failure_class") && m["failure_class"].is_string()
+                          ? m["failure_class"].get<std::string>()
+                          : "";
     r.draw = m.contains("seed") ? m["seed"].dump() : "";
     if (batch.is_object() && batch.contains("drawn") && batch["drawn"].is_array()) {
       for (const auto& d : batch["drawn"]) {

@@ -74,7 +74,8 @@ class GroundTruth {
 
   // The non-plane obstacle geoms that touch or reach into the box of half-sizes
   // half_m posed at X_WBox, in geom id order.
-  std::vector<int> ObstaclesInBox(const mjData* d, const Eigen::Isometry3d& X_WBox, const Eigen::Vector3d& half_m) const;
+  std::vector<int> ObstaclesInBox(const mjData* d, const Eigen::Isometry3d& X_WBox,
+                                  const Eigen::Vector3d& half_m) const;
 
   // How far the shapes of geoms (vehicle or non-plane obstacle geoms; others are
   // skipped) reach horizontally from p_W: the largest n . (x - p_W) over their points

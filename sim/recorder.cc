@@ -149,8 +149,9 @@ RunResult Recorder::Finish(const mjData* d, const std::string& crash, double wal
   if (sc_.encounter.enabled()) j["encounter"] = sc_.encounter.record;
   saa_metrics_.Write(j, sc_.saa.enabled);
   if (sc_.saa.enabled) {
-    taxonomy_.Write(j, d, collisions_.empty() ? std::nullopt
-                                             : std::optional(std::pair(collisions_.front().t, collisions_.front().other_geom_id)));
+    std::optional<std::pair<double, int>> first;
+    if (!collisions_.empty()) first = std::pair(collisions_.front().t, collisions_.front().other_geom_id);
+    taxonomy_.Write(j, d, first);
   }
   res.clearance_csv = saa_metrics_.ClearanceCsv();
   res.decisions_csv = saa_metrics_.DecisionsCsv();
