@@ -508,5 +508,30 @@ TEST(GroundTruth, RejectsBadInput) {
   EXPECT_THROW(GroundTruth(welded.get(), mj_name2id(welded.get(), mjOBJ_BODY, "vehicle")), InputError);
 }
 
+// The taxonomy's queries: which obstacles reach into a box (a probable cell's
+// neighbourhood), and how far shapes reach horizontally.
+TEST(GroundTruthTaxonomy, ObstaclesInABoxAndHorizontalReach) {
+  Fixture f(World(R"(<geom name="pole" type="cylinder" size="0.2 1" pos="3 0 1"/>
+                     <geom name="crate" type="box" size="0.3 0.1 0.2" pos="0 3 1" euler="0 0 30"/>)",
+                  R"(<geom type="box" size="0.4 0.1 0.05"/>)"));
+  f.Place({0, 0, 1});
+  const int pole = mj_name2id(f.m.get(), mjOBJ_GEOM, "pole"), crate = mj_name2id(f.m.get(), mjOBJ_GEOM, "crate");
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(3.5, 0, 1);  // a 0.2 m half-size box 0.1 m beyond the pole's surface
+  EXPECT_TRUE(f.gt.ObstaclesInBox(f.d.get(), X, Eigen::Vector3d::Constant(0.2)).empty());
+  X.translation() = Eigen::Vector3d(3.35, 0, 1);  // now reaching 0.05 m into it
+  EXPECT_EQ(f.gt.ObstaclesInBox(f.d.get(), X, Eigen::Vector3d::Constant(0.2)), std::vector<int>{pole});
+  X.translation() = Eigen::Vector3d(1.5, 1.5, 1);  // a big box touching both
+  EXPECT_EQ(f.gt.ObstaclesInBox(f.d.get(), X, Eigen::Vector3d::Constant(1.6)), (std::vector<int>{pole, crate}));
+  // Reach from the geom's own origin: the cylinder's radius; the box's horizontal
+  // half-diagonal whatever its yaw; the vehicle's box from its centre likewise.
+  const Eigen::Vector3d p_pole(f.d->geom_xpos + 3 * pole), p_crate(f.d->geom_xpos + 3 * crate);
+  EXPECT_NEAR(f.gt.HorizontalReach(f.d.get(), {pole}, p_pole), 0.2, 1e-9);
+  EXPECT_NEAR(f.gt.HorizontalReach(f.d.get(), {crate}, p_crate), std::hypot(0.3, 0.1), 1e-4);  // 1 deg sampling
+  EXPECT_NEAR(f.gt.HorizontalReach(f.d.get(), f.gt.VehicleGeoms(), Eigen::Vector3d(0, 0, 1)), std::hypot(0.4, 0.1),
+              1e-4);
+  EXPECT_EQ(f.gt.VehicleGeoms().size(), 1u);
+}
+
 }  // namespace
 }  // namespace saa::sim
