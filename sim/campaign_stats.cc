@@ -19,6 +19,8 @@ namespace saa::sim {
 namespace fs = std::filesystem;
 namespace {
 
+constexpr const char* kFailureClasses[] = {"unobservable", "undetected", "late", "avoidance"};
+
 using GroupKey = std::tuple<std::string, std::string, std::string>;  // scenario, config, saa
 using Groups = std::map<GroupKey, std::vector<const CampaignRun*>>;
 
@@ -34,7 +36,8 @@ nlohmann::json Pair(const stats::Interval& i) { return nlohmann::json::array({i.
 
 // Counts of one set of runs (crashes apart).
 struct Counts {
-  int n = 0, crashes = 0, collisions = 0, near_misses = 0, goals = 0;
+  int n = 0, crashes = 0, collisions = 0, near_misses = 0, goals = 0, observable = 0;
+  std::map<std::string, int> classes;  // failure_class -> runs
   std::vector<double> clearance;  // [m], finite ones
 };
 
@@ -49,6 +52,8 @@ Counts Count(const std::vector<const CampaignRun*>& runs) {
     c.collisions += r->collided;
     c.near_misses += r->near_miss;
     c.goals += r->goal_reached;
+    c.observable += r->observable;
+    if (!r->failure_class.empty()) ++c.classes[r->failure_class];
     if (std::isfinite(r->min_clearance_m)) c.clearance.push_back(r->min_clearance_m);
   }
   return c;
@@ -65,6 +70,20 @@ void RateFields(const Counts& c, nlohmann::json* g) {
   (*g)["near_misses"] = c.near_misses;
   (*g)["near_miss_rate"] = Num(c.n ? static_cast<double>(c.near_misses) / c.n : nan);
   (*g)["near_miss_ci95"] = c.n ? Pair(stats::Wilson(c.near_misses, c.n)) : nlohmann::json(nullptr);
+}
+
+// The failure taxonomy of SAA-on runs (null for SAA-off ones): how many were
+// observable, and what their collisions and near misses failed at first.
+void TaxonomyFields(const Counts& c, bool saa_on, nlohmann::json* g) {
+  (*g)["observable"] = nullptr;
+  (*g)["observable_rate"] = nullptr;
+  (*g)["taxonomy"] = nullptr;
+  if (!saa_on) return;
+  (*g)["observable"] = c.observable;
+  (*g)["observable_rate"] =
+      Num(c.n ? static_cast<double>(c.observable) / c.n : std::numeric_limits<double>::quiet_NaN());
+  nlohmann::json& t = (*g)["taxonomy"];
+  for (const char* k : kFailureClasses) t[k] = c.classes.count(k) ? c.classes.at(k) : 0;
 }
 
 std::string Cell(const nlohmann::json& v) {
@@ -134,6 +153,10 @@ std::vector<CampaignRun> LoadCampaignRuns(const std::string& dir) {
                             : std::numeric_limits<double>::quiet_NaN();
     r.near_miss = r.collided || (std::isfinite(r.min_clearance_m) && r.min_clearance_m < near_m);
     r.goal_reached = m.value("goal_reached", false) == true;
+    r.observable = m.value("observable", false) == true;
+    r.failure_class = m.contains("failure_class") && m["failure_class"].is_string()
+                          ? m["failure_class"].get<std::string>()
+                          : "";
     r.draw = m.contains("seed") ? m["seed"].dump() : "";
     if (batch.is_object() && batch.contains("drawn") && batch["drawn"].is_array()) {
       for (const auto& d : batch["drawn"]) {
@@ -163,6 +186,7 @@ nlohmann::json CampaignGroups(const std::vector<CampaignRun>& runs) {
     g["goal_rate"] = Num(c.n ? static_cast<double>(c.goals) / c.n : std::numeric_limits<double>::quiet_NaN());
     g["risk_ratio"] = nullptr;
     g["risk_ratio_ci95"] = nullptr;
+    TaxonomyFields(c, saa == "on", &g);
     const auto twins = groups.find({scenario, config, "off"});
     if (saa == "on" && twins != groups.end()) {
       const Counts t = Count(twins->second);
@@ -198,7 +222,13 @@ void WriteCampaignStats(const std::string& dir) {
                                       "goal_rate",
                                       "risk_ratio",
                                       "risk_ratio_ci95_lo",
-                                      "risk_ratio_ci95_hi"};
+                                      "risk_ratio_ci95_hi",
+                                      "observable",
+                                      "observable_rate",
+                                      "taxonomy.unobservable",
+                                      "taxonomy.undetected",
+                                      "taxonomy.late",
+                                      "taxonomy.avoidance"};
   std::ostringstream csv;
   for (size_t i = 0; i < std::size(kCols); ++i) csv << (i ? "," : "") << kCols[i];
   csv << "\n";
@@ -213,6 +243,12 @@ void WriteCampaignStats(const std::string& dir) {
           v = pair.is_array() ? pair[s == "_lo" ? 0 : 1] : nlohmann::json(nullptr);
           k.clear();
         }
+      }
+      const size_t dot = k.find('.');
+      if (dot != std::string::npos) {  // a count inside an object (taxonomy.late)
+        const nlohmann::json& o = g[k.substr(0, dot)];
+        v = o.is_object() && o.contains(k.substr(dot + 1)) ? o[k.substr(dot + 1)] : nlohmann::json(nullptr);
+        k.clear();
       }
       if (!k.empty()) v = g.contains(k) ? g[k] : nlohmann::json(nullptr);
       csv << (i ? "," : "") << Cell(v);
@@ -314,6 +350,7 @@ int RunStatsCommand(const StatsCommand& cmd) {
         {"scenario", std::get<0>(cell.first)}, {"config", std::get<1>(cell.first)}, {"saa", std::get<2>(cell.first)}};
     for (size_t i = 0; i < bys.size(); ++i) row[bys[i].key] = cell.second[i];
     RateFields(c, &row);
+    TaxonomyFields(c, std::get<2>(cell.first) == "on", &row);
     rows.push_back(row);
     std::printf("%-28s", GroupName(cell.first).c_str());
     for (const auto& l : cell.second) std::printf(" %-22s", l.c_str());

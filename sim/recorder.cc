@@ -55,6 +55,7 @@ Recorder::Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc,
       truth_(truth),
       logs_(logs),
       saa_metrics_(sc.metrics.near_miss_m, sc.saa.params.avoid.bubble_radius_m, &logs->clearance(), &logs->decisions()),
+      taxonomy_(m, vehicle.body_id, sc, truth, d),
       obstacles_(nlohmann::json::array()) {
   logs_->trajectory().Append(TrajectoryHeader(vehicle.rotors.size()));
   for (const ObstacleInfo& o : truth.Obstacles(d)) {
@@ -88,6 +89,7 @@ void Recorder::ControlStep(const mjData* d, double t, double dt, const control::
   const Clearance c = truth_.Compute(d);
   saa_metrics_.AddClearance(t, dt, c, truth_.PointDistance(d, s.p_WB),
                             c.nearest_geom >= 0 ? GeomName(m_, c.nearest_geom) : "", log_tick);
+  if (sc_.saa.enabled) taxonomy_.ControlStep(t, c);
   if (!log_tick) return;
   TrajectorySample row;
   row.t = t;
@@ -115,7 +117,7 @@ void Recorder::PhysicsStep(const mjData* d) {
     if (v2) std::swap(g1, g2);
     now.insert({g1, g2});
     if (touching_.count({g1, g2})) continue;
-    Contact e{d->time, GeomName(m_, g1), GeomName(m_, g2)};
+    Contact e{d->time, GeomName(m_, g1), GeomName(m_, g2), g2};
     (m_->geom_type[g2] == mjGEOM_PLANE ? ground_contacts_ : collisions_).push_back(e);
   }
   touching_.swap(now);
@@ -179,6 +181,11 @@ RunResult Recorder::Finish(const mjData* d, const std::string& crash, int stop_s
   j["saa_enabled"] = sc_.saa.enabled;
   if (sc_.encounter.enabled()) j["encounter"] = sc_.encounter.record;
   saa_metrics_.Write(j, sc_.saa.enabled);
+  if (sc_.saa.enabled) {
+    std::optional<std::pair<double, int>> first;
+    if (!collisions_.empty()) first = std::pair(collisions_.front().t, collisions_.front().other_geom_id);
+    taxonomy_.Write(j, d, first);
+  }
   res.obstacles = std::move(obstacles_);
   res.trajectory = std::move(trajectory_);
   if (exploration) exploration->Finish(d, flown_W, &j, &res.files);

@@ -17,6 +17,7 @@
 #include "sim/runner.h"
 #include "sim/saa_metrics.h"
 #include "sim/scenario.h"
+#include "sim/taxonomy.h"
 #include "sim/world.h"
 
 namespace saa::sim {
@@ -31,6 +32,7 @@ class Recorder {
            RunLogs* logs);
 
   SaaMetrics& saa_metrics() { return saa_metrics_; }
+  Taxonomy& taxonomy() { return taxonomy_; }
 
   // A control step at time t lasting dt [s]: tracking error, tilt, the goal, ground-truth
   // clearance, and on a log tick a trajectory row (thrust_N: the rotors' actual thrust).
@@ -50,6 +52,7 @@ class Recorder {
   struct Contact {
     double t = 0;  // onset [s]
     std::string vehicle_geom, other_geom;
+    int other_geom_id = -1;
   };
   std::vector<std::string> FailedCriteria(const nlohmann::json& j) const;
 
@@ -59,6 +62,7 @@ class Recorder {
   const GroundTruth& truth_;
   RunLogs* logs_;
   SaaMetrics saa_metrics_;
+  Taxonomy taxonomy_;  // failure taxonomy of SAA-on runs (sim/taxonomy.h)
   nlohmann::json obstacles_;                // obstacles.json
   std::vector<TrajectorySample> trajectory_;  // at log_hz, kept only when the logs are in memory
   std::vector<Eigen::Vector3d> flown_W;      // CoM positions at log_hz [m], kept only for exploration
