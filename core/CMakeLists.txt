@@ -25,7 +25,8 @@ endforeach()
 foreach(dep IN ITEMS "stereo:geometry" "guidance:control" "saa:stereo" "saa:grid" "saa:tracking"
                     "saa:avoid" "saa:geometry" "mapping:planning" "mapping:geometry" "trajectory:control"
                     "explore:mapping" "explore:planning" "explore:trajectory" "explore:guidance"
-                    "predict:geometry" "predict:grid" "predict:avoid" "predict:control")
+                    "predict:geometry" "predict:grid" "predict:avoid" "predict:control"
+                    "saa:predict" "guidance:predict")
   string(REPLACE ":" ";" pair ${dep})
   list(GET pair 0 user)
   list(GET pair 1 used)

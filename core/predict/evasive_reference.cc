@@ -36,6 +36,14 @@ Eigen::Vector3d Saturate(const Eigen::Vector3d& x, double limit) {
   return n > limit ? Eigen::Vector3d(x * (limit / n)) : x;
 }
 
+// Scales a into the cone of thrust directions tilted at most atan(tan_lim) from the
+// vertical, |a_xy| <= (g + a_z) tan_lim: a deceleration of a climb takes thrust away and
+// would tilt the vehicle past theta_max at the same |a|. The cone is convex and holds 0.
+Eigen::Vector3d LimitTilt(const Eigen::Vector3d& a, double tan_lim) {
+  const double d = a.head<2>().norm() - a.z() * tan_lim, cap = control::kGravity * tan_lim;
+  return d > cap ? Eigen::Vector3d(a * (cap / d)) : a;
+}
+
 }  // namespace
 
 double MaxAcceleration(const EvasiveParams& p) {
@@ -53,7 +61,7 @@ Eigen::Vector3d StepJerk(const RefState& s, const Eigen::Vector3d& g, const Evas
         std::min({k.kp * en, std::sqrt(2 * p.brake_fraction * a_max * en), p.max_speed_mps});
     v_cmd = e * (speed / en);
   }
-  const Eigen::Vector3d a_cmd = Saturate(k.kv * (v_cmd - s.v), a_max);
+  const Eigen::Vector3d a_cmd = LimitTilt(Saturate(k.kv * (v_cmd - s.v), a_max), a_max / control::kGravity);
   return Saturate(k.ka * (a_cmd - s.a), p.max_jerk_mps3);
 }
 

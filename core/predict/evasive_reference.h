@@ -7,11 +7,13 @@
 // rotor can give. Instead the reference converges on the setpoint through a third-order
 // cascade, stepped at a fixed h with piecewise-constant jerk (so p, v, a are continuous):
 //   v_cmd = e^ min(k_p |e|, sqrt(2 a_dec |e|), v_max),   e = V - p,
-//   a_cmd = sat_{a_max}(k_v (v_cmd - v)),                 |a_cmd| <= a_max,
+//   a_cmd = cone(sat_{a_max}(k_v (v_cmd - v))),           |a_cmd| <= a_max,
 //   j     = sat_{j_max}(k_a (a_cmd - a)),                 |j| <= j_max,
-// with a_max = c g tan(theta_max) (c < 1 keeps thrust for the attitude loop). Because
+// with a_max = c g tan(theta_max) (c < 1 keeps thrust for the attitude loop), and cone()
+// scaling a into |a_xy| <= (g + a_z) a_max / g, so the thrust direction g e3 + a tilts no
+// more than a level a_max would (a braked climb has less thrust to tilt with). Because
 // k_a h <= 1 and the saturations only shorten j, a + j h lies between a and a_cmd, so
-// |a| <= a_max holds at every instant once it holds at the start. Near the setpoint the
+// both convex bounds hold at every instant once they hold at the start. Near the setpoint the
 // loop is linear, s^3 + k_a s^2 + k_a k_v s + k_a k_v k_p, with the gains placed on three
 // real poles (no zeros, so its step response does not overshoot). The square-root
 // braking curve is the time-optimal one for a deceleration a_dec < a_max.

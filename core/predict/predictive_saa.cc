@@ -124,8 +124,18 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   }
   d.times.governor_ms = MsSince(t0);
 
+  // The reference being flown: the caller's when it says (its evasion started when the
+  // decision took effect, a latency after this model's), else this model of it.
+  const auto flown_now = [&] {
+    if (in.flown_reference) return *in.flown_reference;
+    if (evading_) return reference_.StateAt(in.t_s);
+    RefState m;
+    m.p = in.p_WB;
+    m.v = in.v_WB_W;
+    return m;
+  };
   if (d.threats.empty() && evading_) {
-    const RefState now = reference_.StateAt(in.t_s);
+    const RefState now = flown_now();
     if (now.v.norm() >= params_.settle_speed_mps ||
         (now.p - current_setpoint_W_).norm() >= params_.settle_distance_m) {
       d.kind = braking_ ? avoid::AvoidKind::kBrake : avoid::AvoidKind::kAvoid;
@@ -143,15 +153,7 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   }
 
   t0 = std::chrono::steady_clock::now();
-  RefState start;
-  if (evading_) {
-    start = reference_.StateAt(in.t_s);
-  } else if (in.flown_reference) {
-    start = *in.flown_reference;
-  } else {
-    start.p = in.p_WB;
-    start.v = in.v_WB_W;
-  }
+  const RefState start = flown_now();
   EvasionParams ep = params_.evasion;
   ep.static_cell_pad_m = params_.static_cell_pad_m;
   ep.floor_z_W = in.p_WB.z() - in.altitude_m + params_.min_altitude_m;

@@ -65,8 +65,9 @@ struct PredictiveInput {
   Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();        // own velocity [m/s]
   Eigen::Vector3d waypoint_W = Eigen::Vector3d::Zero();    // W_n [m]
   double altitude_m = 0;                                   // height above the ground [m]
-  // The reference the controller is flying now, if the caller's own (continue mode);
-  // while evading, reference() is used. None: the measured p, v with a = 0.
+  // The reference the controller is flying now, evading or not (a caller whose evasion
+  // starts a latency after the decision flies its own copy of reference()). None:
+  // reference() while evading, else the measured p, v with a = 0.
   std::optional<RefState> flown_reference;
 };
 

@@ -16,6 +16,11 @@ Pipeline::Pipeline(std::vector<geometry::StereoRig> rigs, const SaaParams& param
       matcher_(matcher ? std::move(matcher) : std::make_unique<stereo::CensusMatcher>(params.stereo)),
       temporal_(params.temporal) {
   (void)grid::MakeGridLayout(params_.grid);  // validates
+  if (params_.mode == SaaMode::kPredictive) {
+    predict::PredictiveParams p = params_.predict;
+    p.min_altitude_m = params_.min_altitude_m;
+    predictive_.emplace(rigs_, p);
+  }
 }
 
 Eigen::Isometry3d Pipeline::GridFrame(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& p_WB) {
@@ -83,6 +88,32 @@ Decision Pipeline::Decide(const std::vector<cv::Mat1f>& disparities, const Frame
   previous_X_WG_ = out.X_WG;
   times.temporal_ms = clock.Lap();
 
+  if (predictive_) {
+    // The probable cells (cc.kept and the temporal filter's verdicts share one order).
+    std::vector<int> probable;
+    for (size_t i = 0; i < out.temporal.probable.size(); ++i) {
+      if (out.temporal.probable[i]) probable.push_back(out.grid.cc.kept[i]);
+    }
+    predict::PredictiveInput pin;
+    pin.t_s = in.t_s;
+    pin.probable_cells = probable;
+    pin.layout = &out.grid.grid.layout;
+    pin.X_WG = out.X_WG;
+    pin.R_WB = in.R_WB;
+    pin.p_WB = in.p_WB;
+    pin.v_WB_W = in.v_WB_W;
+    pin.waypoint_W = in.waypoint_W;
+    pin.altitude_m = in.altitude_m;
+    pin.flown_reference = in.flown_reference;
+    out.predictive = predictive_->Step(pin);
+    out.avoid.kind = out.predictive->kind;
+    out.avoid.radius_m = params_.predict.threat.bubble_radius_m;
+    out.setpoint_W = out.predictive->setpoint_W;
+    out.avoid.setpoint_G = out.X_WG.inverse() * out.setpoint_W;
+    times.avoid_ms = clock.Lap();
+    out.times = times;
+    return out;
+  }
   const Eigen::Vector3d waypoint_G = out.X_WG.inverse() * in.waypoint_W;
   avoid::AvoidParams avoid_params = params_.avoid;
   avoid_params.floor_z_G = params_.min_altitude_m - in.altitude_m;

@@ -5,12 +5,16 @@
 //      (equations 1-2, step 1, all pairs into one cloud);
 //   2. the non-uniform OG and the connected-component filter (step 2);
 //   3. the temporal filter (steps 3-9, equations 3-6);
-//   4. threats in the safety bubble and the avoid search (steps 10-19, eqs. 7-8).
+//   4. threats in the safety bubble and the avoid search (steps 10-19, eqs. 7-8); or, in
+//      the predictive mode, the probable cells to objects, tracks, closest-approach
+//      threats, an evasion by predicted clearance and the speed governor's free
+//      distances (core/predict/predictive_saa.h) in place of step 4.
 // The pipeline sees images, camera models, its own attitude, position, velocity and
 // altitude, and the waypoint: no ground truth and no simulator types.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -19,13 +23,18 @@
 #include "core/avoid/avoid.h"
 #include "core/geometry/camera.h"
 #include "core/grid/grid_frame.h"
+#include "core/predict/predictive_saa.h"
 #include "core/stereo/block_matcher.h"
 #include "core/stereo/matcher.h"
 #include "core/tracking/temporal_filter.h"
 
 namespace saa {
 
+// The avoid stage: the paper's (steps 10-19 as written) or the predictive one.
+enum class SaaMode { kPaper, kPredictive };
+
 struct SaaParams {
+  SaaMode mode = SaaMode::kPaper;     // the faithful algorithm unless asked
   stereo::MatcherParams stereo;       // census 9x9, Hamming 11x11, D = 64
   grid::GridParams grid;              // 0.5 m ROI, 2 m shell, 20 m range, threshold 20
   grid::CcParams cc;                  // 26-connected, drop components of < n cells
@@ -34,6 +43,7 @@ struct SaaParams {
   // Avoid setpoints stay at least this high above the ground [m]: the vehicle's
   // half-height plus the ground-drop margin, with room for tracking error.
   double min_altitude_m = 1.0;
+  predict::PredictiveParams predict;  // the predictive mode's stages (its min_altitude_m is the one above)
 };
 
 struct StereoImages {
@@ -45,6 +55,11 @@ struct FrameInput {
   std::vector<StereoImages> pairs;                          // one per rig, the Pipeline's order
   Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();       // attitude (possibly noisy)
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();           // own position, world [m]
+  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();         // own velocity, world [m/s] (predictive mode)
+  double t_s = 0;                                           // image time [s] (predictive mode)
+  // The reference the controller flies at t_s (predictive mode: evasions start from it,
+  // so p, v, a stay continuous); none: the measured p, v at rest acceleration.
+  std::optional<predict::RefState> flown_reference;
   Eigen::Vector3d waypoint_W = Eigen::Vector3d::Zero();     // W_n, world [m]
   double altitude_m = 0;                                    // height of B above the ground [m]
 };
@@ -53,7 +68,7 @@ struct FrameInput {
 struct StageTimes {
   double census_ms = 0, match_ms = 0;  // stereo, summed over the pairs
   double og_ms = 0;                    // reprojection and binning
-  double cc_ms = 0, temporal_ms = 0, avoid_ms = 0;
+  double cc_ms = 0, temporal_ms = 0, avoid_ms = 0;  // avoid: the paper's search, or all predictive stages
 };
 
 struct Decision {
@@ -63,6 +78,9 @@ struct Decision {
   tracking::TemporalFrame temporal;  // per-object displacement, probability, verdict
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  // this frame's G
   int num_points = 0;           // reprojected points binned
+  // Predictive mode: its decision (tracks, threats, evasion, free distances); avoid.kind
+  // and setpoint_W above are its kind and setpoint, avoid.threats stays empty.
+  std::optional<predict::PredictiveDecision> predictive;
   StageTimes times;
 };
 
@@ -97,6 +115,7 @@ class Pipeline {
   SaaParams params_;
   std::unique_ptr<stereo::StereoMatcher> matcher_;
   tracking::TemporalFilter temporal_;
+  std::optional<predict::PredictiveSaa> predictive_;  // predictive mode only
   Eigen::Isometry3d previous_X_WG_ = Eigen::Isometry3d::Identity();  // G of frame n-1
 };
 

@@ -63,6 +63,30 @@ TEST(EvasiveReferenceTest, AccelerationAndJerkLimitsHoldOnRandomRestarts) {
   }
 }
 
+// A climb braked while side-stepping asks for a down-and-sideways acceleration: at the
+// same |a| the thrust direction g e3 + a would tilt past what a level a_max needs
+// (53 deg rather than 39 at the defaults). The reference keeps within the level tilt.
+TEST(EvasiveReferenceTest, TiltOfTheThrustDirectionStaysWithinTheLevelBound) {
+  const EvasiveParams p;
+  const double tan_lim = MaxAcceleration(p) / control::kGravity;
+  std::mt19937 rng(7);
+  double worst = 0;
+  for (int run = 0; run < 20; ++run) {
+    EvasiveReference ref(p);
+    RefState s0;
+    s0.v = Eigen::Vector3d(0, 0, 3) + RandomBall(rng, 1);  // climbing fast
+    ref.Restart(0, s0, Eigen::Vector3d(0, 0, -1) + RandomBall(rng, 3));
+    for (int k = 1; k <= 1500; ++k) {
+      const RefState s = ref.StateAt(k * 0.002);
+      const double tan_tilt = s.a.head<2>().norm() / (control::kGravity + s.a.z());
+      ASSERT_GT(control::kGravity + s.a.z(), 0) << "run " << run << " step " << k;
+      worst = std::max(worst, tan_tilt);
+    }
+  }
+  EXPECT_LE(worst, tan_lim * (1 + 1e-9));
+  EXPECT_GT(worst, 0.5 * tan_lim);  // the bound was reached for, not trivially met
+}
+
 TEST(EvasiveReferenceTest, ArrivesAndStopsWithoutOvershootFromRest) {
   EvasiveReference ref;
   RefState s0;
