@@ -109,6 +109,8 @@ std::vector<MetricInfo> Build() {
   r.push_back(Info("batch", "", "the run's place in its batch: repeat, the values drawn, its configuration and twin"));
   r.push_back(Info("encounter", "", "an encounter's drawn values and the launch or placement derived from them"));
   r.push_back(Info("exploration", "", "exploration's record: path, replans by trigger, map size, timings"));
+  r.push_back(Info("predictive", "", "the predictive SAA's record: most tracks, threat and infeasible frames, "
+                                     "smallest t_cpa and predicted miss, largest speed-aware bubble"));
   r.push_back(Info("warnings", "", "what the run should know but went on with"));
   r.push_back(Info("provenance", "", "git commit, CPU, GL renderer and MuJoCo version"));
   // Timing.

@@ -90,8 +90,11 @@ std::vector<StereoImages> Perception::RenderPairs(mjData* d, bool want_depth, st
   return pairs;
 }
 
-PerceptionFrame Perception::Process(mjData* d, const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& p_WB,
-                                    const Eigen::Vector3d& waypoint_W, bool with_truth, bool keep_images) {
+PerceptionFrame Perception::Process(mjData* d, const control::BodyState& s, const Eigen::Vector3d& waypoint_W,
+                                    const std::optional<predict::RefState>& flown, bool with_truth,
+                                    bool keep_images) {
+  const Eigen::Matrix3d& R_WB = s.R_WB;
+  const Eigen::Vector3d& p_WB = s.p_WB;
   PerceptionFrame f;
   f.t = d->time;
   const NoiseParams& nz = sc_.noise;
@@ -126,6 +129,9 @@ PerceptionFrame Perception::Process(mjData* d, const Eigen::Matrix3d& R_WB, cons
   in.pairs = pairs;
   in.R_WB = PerturbAttitude(R_WB, nz.attitude_sigma_deg, rng_);
   in.p_WB = p_WB;
+  in.v_WB_W = s.v_WB_W;
+  in.t_s = f.t;
+  in.flown_reference = flown;
   in.waypoint_W = waypoint_W;
   in.altitude_m = std::isfinite(ground_z_) ? p_WB.z() - ground_z_ : kNoGroundAltitude_m;
   StageTimes times;

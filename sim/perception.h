@@ -6,6 +6,7 @@
 
 #include <deque>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -67,11 +68,11 @@ class Perception {
   // desynchronisation renders the right cameras from.
   void RecordState(const mjData* d);
 
-  // One frame at d's time. R_WB, p_WB: the true pose (noise is added here);
-  // waypoint_W: the current target. with_truth: also keep what the scorer needs.
-  // keep_images keeps the pictures for diagnostics.
-  PerceptionFrame Process(mjData* d, const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& p_WB,
-                          const Eigen::Vector3d& waypoint_W, bool with_truth, bool keep_images);
+  // One frame at d's time. s: the state the SAA is given (attitude noise is added here);
+  // waypoint_W: the current target; flown: the reference being flown (predictive mode).
+  // with_truth: also keep what the scorer needs. keep_images keeps the pictures for diagnostics.
+  PerceptionFrame Process(mjData* d, const control::BodyState& s, const Eigen::Vector3d& waypoint_W,
+                          const std::optional<predict::RefState>& flown, bool with_truth, bool keep_images);
 
   const std::vector<RigBinding>& rigs() const { return rigs_; }
   Renderer& renderer() { return renderer_; }

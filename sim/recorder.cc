@@ -25,7 +25,8 @@ Recorder::Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc,
       vehicle_(vehicle),
       sc_(sc),
       truth_(truth),
-      saa_metrics_(sc.metrics.near_miss_m, sc.saa.params.avoid.bubble_radius_m),
+      saa_metrics_(sc.metrics.near_miss_m, sc.saa.params.avoid.bubble_radius_m,
+                   sc.saa.params.mode == SaaMode::kPredictive),
       obstacles_(nlohmann::json::array()) {
   for (const ObstacleInfo& o : truth.Obstacles(d)) {
     // Moving: the geom hangs on a body with joints or a mocap body (events move those),

@@ -143,7 +143,8 @@ RunResult Simulation::Run(const RunOptions& opt) {
   if (sc.explore.enabled) exploration = std::make_unique<Exploration>(m, sc, *ground_truth_, *exploration_truth_);
   guidance::MissionGuidance mission(sc.start.p_W, sc.start.yaw, sc.mission.waypoints, sc.mission.limits,
                                     sc.saa.evasive_bandwidth_radps);
-  guidance::Guidance& guide = FlownGuidance(exploration.get(), mission);
+  guidance::Guidance& planned = FlownGuidance(exploration.get(), mission);
+  guidance::Guidance& guide = saa ? saa->Guide(planned) : planned;  // the predictive SAA wraps it
 
   std::string crash;
   for (long k = 0; k < schedule.steps() && crash.empty(); ++k) {

@@ -1,6 +1,7 @@
 #include "sim/saa_metrics.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace saa::sim {
@@ -18,7 +19,15 @@ const char* KindName(avoid::AvoidKind k) {
   return k == avoid::AvoidKind::kAvoid ? "avoid" : k == avoid::AvoidKind::kBrake ? "brake" : "continue";
 }
 
+// The predictive mode's decisions.csv columns, after the paper's.
+constexpr const char* kPredictiveColumns = ",tracks,moving_tracks,t_cpa_s,miss_m,bubble_eff_m,clearance_m";
+
 }  // namespace
+
+SaaMetrics::SaaMetrics(double near_miss_m, double bubble_radius_m, bool predictive)
+    : near_miss_m_(near_miss_m), bubble_m_(bubble_radius_m), predictive_(predictive) {
+  if (predictive_) decisions_csv_.insert(decisions_csv_.size() - 1, kPredictiveColumns);
+}
 
 void SaaMetrics::AddClearance(double t, double dt, const Clearance& c, double com_distance_m,
                               const std::string& nearest, bool log_row) {
@@ -51,7 +60,7 @@ void SaaMetrics::AddFrame(const PerceptionFrame& f) {
   char buf[512];
   if (f.dropped) {
     ++dropped_;
-    std::snprintf(buf, sizeof buf, "%.3f,1,,,,,,,,,,,,,,,,,,,,,,\n", f.t);
+    std::snprintf(buf, sizeof buf, "%.3f,1,,,,,,,,,,,,,,,,,,,,,,%s\n", f.t, predictive_ ? ",,,,,," : "");
     decisions_csv_ += buf;
     return;
   }
@@ -80,11 +89,42 @@ void SaaMetrics::AddFrame(const PerceptionFrame& f) {
   std::snprintf(buf, sizeof buf,
                 "%.3f,0,%d,%d,%zu,%d,%d,%zu,%s,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
                 f.t, d.num_points, objects, d.grid.removed_G.size(), probable, objects - probable,
-                d.avoid.threats.size(), KindName(d.avoid.kind), d.avoid.search_case, d.avoid.radius_m,
+                d.predictive ? d.predictive->threats.size() : d.avoid.threats.size(), KindName(d.avoid.kind), d.avoid.search_case, d.avoid.radius_m,
                 d.setpoint_W.x(), d.setpoint_W.y(), d.setpoint_W.z(), d.temporal.sigma_m, f.noise_cells,
                 f.noise_rejected, d.times.census_ms, d.times.match_ms, d.times.og_ms, d.times.cc_ms,
                 d.times.temporal_ms, d.times.avoid_ms, f.render_ms);
   decisions_csv_ += buf;
+  if (d.predictive) AddPredictive(*d.predictive);
+}
+
+void SaaMetrics::AddPredictive(const predict::PredictiveDecision& p) {
+  // Before the newline of the row just written: tracks, threats' t* / miss / s_eff, clearance.
+  int moving = 0;
+  for (const predict::Track& t : p.tracks) moving += t.state != predict::TrackState::kTentative && !t.is_static;
+  max_tracks_ = std::max(max_tracks_, static_cast<int>(p.tracks.size()));
+  max_moving_ = std::max(max_moving_, moving);
+  double t_cpa = INFINITY, miss = INFINITY, bubble = 0;
+  for (const predict::ThreatEntry& e : p.threats) {
+    t_cpa = std::min(t_cpa, e.verdict.cpa.t_star_s);
+    miss = std::min(miss, e.verdict.cpa.miss_m);
+    bubble = std::max(bubble, e.verdict.bubble_eff_m);
+  }
+  const bool evaded = !p.threats.empty();  // an evasion was chosen this frame
+  if (evaded) {
+    ++threat_frames_;
+    min_t_cpa_ = std::min(min_t_cpa_, t_cpa);
+    min_miss_ = std::min(min_miss_, miss);
+    max_bubble_eff_ = std::max(max_bubble_eff_, bubble);
+    if (!p.evasion.feasible) ++infeasible_frames_;
+  }
+  char buf[160];
+  if (evaded) {
+    std::snprintf(buf, sizeof buf, ",%zu,%d,%.3f,%.3f,%.3f,%.3f", p.tracks.size(), moving, t_cpa, miss, bubble,
+                  p.evasion.clearance_m);
+  } else {
+    std::snprintf(buf, sizeof buf, ",%zu,%d,,,,", p.tracks.size(), moving);
+  }
+  decisions_csv_.insert(decisions_csv_.size() - 1, buf);
 }
 
 void SaaMetrics::Write(nlohmann::json& j, bool saa_enabled) const {
@@ -114,6 +154,14 @@ void SaaMetrics::Write(nlohmann::json& j, bool saa_enabled) const {
       {"census", &census_}, {"match", &match_}, {"og", &og_}, {"cc", &cc_},
       {"temporal", &temporal_}, {"avoid", &avoid_}, {"render", &render_}};
   for (const auto& [name, v] : stages) t[name] = {{"p50", Percentile(*v, 0.5)}, {"p95", Percentile(*v, 0.95)}};
+  if (!predictive_) return;
+  j["predictive"] = {{"max_tracks", max_tracks_},
+                     {"max_moving_tracks", max_moving_},
+                     {"threat_frames", threat_frames_},
+                     {"infeasible_frames", infeasible_frames_},
+                     {"min_t_cpa_s", finite_or_null(min_t_cpa_)},
+                     {"min_predicted_miss_m", finite_or_null(min_miss_)},
+                     {"max_bubble_eff_m", threat_frames_ ? nlohmann::json(max_bubble_eff_) : nlohmann::json(nullptr)}};
 }
 
 }  // namespace saa::sim

@@ -14,7 +14,8 @@ namespace saa::sim {
 
 class SaaMetrics {
  public:
-  SaaMetrics(double near_miss_m, double bubble_radius_m) : near_miss_m_(near_miss_m), bubble_m_(bubble_radius_m) {}
+  // predictive: the predictive SAA flies (decisions.csv gets its columns, metrics.json its block).
+  SaaMetrics(double near_miss_m, double bubble_radius_m, bool predictive = false);
 
   // One control step of ground truth: obstacle clearance, and the distance from the
   // CoM to the nearest obstacle surface (inside the bubble when < s). dt is the step.
@@ -30,6 +31,8 @@ class SaaMetrics {
   std::string DecisionsCsv() const { return decisions_csv_; }
 
  private:
+  void AddPredictive(const predict::PredictiveDecision& p);  // its columns (into the last row) and record
+
   double near_miss_m_, bubble_m_;
   double min_clearance_ = INFINITY, min_ground_ = INFINITY;
   int near_miss_count_ = 0;
@@ -42,6 +45,12 @@ class SaaMetrics {
   double bad1_sum_ = 0, density_sum_ = 0;
   int scored_ = 0;
   std::vector<double> census_, match_, og_, cc_, temporal_, avoid_, render_;  // [ms] per frame
+  // The predictive mode's record: most tracks (moving ones) in a frame, frames with a
+  // threat and with no feasible evasion, the smallest t* and predicted miss of a threat,
+  // the largest speed-aware bubble of one.
+  bool predictive_ = false;
+  int max_tracks_ = 0, max_moving_ = 0, threat_frames_ = 0, infeasible_frames_ = 0;
+  double min_t_cpa_ = INFINITY, min_miss_ = INFINITY, max_bubble_eff_ = 0;
   std::string clearance_csv_ = "t,clearance_m,nearest_geom,com_to_obstacle_m,ground_m\n";
   std::string decisions_csv_ =
       "t,dropped,points,objects,cc_removed,probable,improbable,threats,decision,case,radius_m,"

@@ -74,7 +74,74 @@ int WholeNumber(YamlMap& m, const char* key, int fallback, int lo, int hi) {
   return static_cast<int>(v);
 }
 
-void LoadSaa(YamlMap m, SaaConfig* c) {
+// saa.mode and saa.predict: the predictive SAA (core/predict/predictive_saa.h). Its bubble,
+// horizon, tracker, evasion, reference and governor settings are keys; the rest comes from
+// keys that already say it: T_frame from perception_hz, T_lat from latency_s plus the
+// vehicle's response, theta_max from control.max_tilt_deg, D_grid and the stereo windows
+// from the grid and stereo blocks.
+void LoadPredict(YamlMap& saa, double max_tilt_deg, SaaConfig* c) {
+  const std::string mode = saa.GetString("mode", "paper");
+  if (mode != "paper" && mode != "predictive") saa.Fail("mode", "expected paper or predictive");
+  c->params.mode = mode == "predictive" ? SaaMode::kPredictive : SaaMode::kPaper;
+  // Why each range: beyond it the stage's model stops meaning anything for a multirotor.
+  constexpr Bound kHorizonS{0.1, 10, "[s] a prediction horizon: constant-velocity paths are no forecast beyond 10 s"};
+  constexpr Bound kResponseS{0, 1, "[s] attitude loop and rotor lag; a vehicle slower than 1 s cannot dodge"};
+  constexpr Bound kFraction{0.05, 1, "a share of g tan(max_tilt): above 1 asks for more than the tilt gives"};
+  constexpr Bound kSigmaA{0.01, 100, "[m/s^2] white-acceleration noise up to 10 g"};
+  constexpr Bound kChi2{0.1, 100, "chi-square gate, 3 dof (11.34 is 99 %; 100 accepts anything)"};
+  constexpr Bound kCoastS{0, 10, "[s] a coasting track's life; a 10 s old prediction is no memory of anything"};
+  constexpr Bound kSpeedMps{0, 50, "[m/s] up to 50 m/s, far beyond any object a multirotor can dodge"};
+  constexpr Bound kSigmaPx{0, 10, "[px] sub-pixel disparity error; 10 px is no stereo"};
+  constexpr Bound kPenaltyM{0, 100, "[m] a cost added to a candidate's distance to the waypoint"};
+  constexpr Bound kReachM{0.1, 20, "[m] evasive setpoints beyond 20 m leave the 6 m ROI far behind"};
+  constexpr Bound kJerk{0.1, 1000, "[m/s^3] jerk limit; tilt rate is about j / g"};
+  predict::PredictiveParams& p = c->params.predict;
+  YamlMap m = saa.Sub("predict");
+  const double s = m.GetInRange("bubble_radius_m", p.threat.bubble_radius_m, kBubbleM);
+  const double horizon = m.GetInRange("horizon_s", p.threat.horizon_s, kHorizonS);
+  const double response = m.GetInRange("response_s", 0.04, kResponseS);
+  p.tracker.sigma_a_mps2 = m.GetInRange("sigma_a_mps2", p.tracker.sigma_a_mps2, kSigmaA);
+  p.tracker.gate_chi2 = m.GetInRange("gate_chi2", p.tracker.gate_chi2, kChi2);
+  p.tracker.confirm_hits = WholeNumber(m, "confirm_hits", p.tracker.confirm_hits, 1, 10);
+  p.tracker.confirm_window = WholeNumber(m, "confirm_window", p.tracker.confirm_window, 1, 10);
+  if (p.tracker.confirm_hits > p.tracker.confirm_window) m.Fail("confirm_hits", "must not exceed confirm_window");
+  p.tracker.coast_s = m.GetInRange("coast_s", p.tracker.coast_s, kCoastS);
+  p.tracker.static_extent_m = m.GetInRange("static_extent_m", p.tracker.static_extent_m, kExtentM);
+  p.tracker.static_speed_mps = m.GetInRange("static_speed_mps", p.tracker.static_speed_mps, kSpeedMps);
+  p.tracker.sigma_d_px = m.GetInRange("sigma_d_px", p.tracker.sigma_d_px, kSigmaPx);
+  p.evasion.side_penalty_m = m.GetInRange("side_penalty_m", p.evasion.side_penalty_m, kPenaltyM);
+  p.evasion.blind_penalty_m = m.GetInRange("blind_penalty_m", p.evasion.blind_penalty_m, kPenaltyM);
+  p.evasion.hysteresis_m = m.GetInRange("hysteresis_m", p.evasion.hysteresis_m, kPenaltyM);
+  p.evasion.max_reach_m = m.GetInRange("max_reach_m", p.evasion.max_reach_m, kReachM);
+  predict::EvasiveParams& r = p.evasion.reference;
+  r.accel_fraction = m.GetInRange("accel_fraction", r.accel_fraction, kFraction);
+  r.max_jerk_mps3 = m.GetInRange("max_jerk_mps3", r.max_jerk_mps3, kJerk);
+  r.max_speed_mps = m.GetInRange("max_speed_mps", r.max_speed_mps, kSpeed);
+  r.brake_fraction = m.GetInRange("brake_fraction", r.brake_fraction, kFraction);
+  p.governor.uncovered_margin_m = m.GetInRange("uncovered_margin_m", p.governor.uncovered_margin_m, kMarginM);
+  m.Finish();
+  // One bubble, horizon, latency, frame period and tilt for every stage.
+  const double frame_s = 1.0 / c->perception_hz;
+  const double latency = c->latency_s + response;
+  p.threat.bubble_radius_m = p.evasion.bubble_radius_m = p.governor.bubble_radius_m = s;
+  p.threat.horizon_s = p.evasion.horizon_s = horizon;
+  p.threat.latency_s = p.governor.latency_s = latency;
+  p.threat.frame_period_s = p.governor.frame_period_s = frame_s;
+  p.threat.max_tilt_deg = r.max_tilt_deg = max_tilt_deg;
+  // The bubble and the governor plan with the deceleration the evasive reference brakes
+  // at, a_dec = brake_fraction a_max: with more (the stages' 0.6 g tan(theta_max)) a
+  // threat is raised where the reference can no longer stop, and no evasion is feasible.
+  p.threat.brake_fraction = r.brake_fraction * r.accel_fraction;
+  p.governor.brake_accel_mps2 = predict::BrakeAcceleration(p.threat);
+  p.tracker.cell_m = c->params.grid.roi_cell_m;
+  p.evasion.lattice_spacing_m = c->params.grid.roi_cell_m;
+  p.coverage.census_window = c->params.stereo.census_window;
+  p.coverage.aggregation_window = c->params.stereo.aggregation_window;
+  p.coverage.num_disparities = c->params.stereo.num_disparities;
+  p.coverage.z_max_m = c->params.grid.outer_range_m;
+}
+
+void LoadSaa(YamlMap m, double max_tilt_deg, SaaConfig* c) {
   c->enabled = m.GetBool("enabled", c->enabled);
   c->perception_hz = m.GetInRange("perception_hz", c->perception_hz, kRateHz);
   c->latency_s = m.GetInRange("latency_s", c->latency_s, kLatency);
@@ -161,6 +228,7 @@ void LoadSaa(YamlMap m, SaaConfig* c) {
     a.Fail(a.Has("lattice_spacing_m") ? "lattice_spacing_m" : "bubble_radius_m", e.what());
   }
   a.Finish();
+  LoadPredict(m, max_tilt_deg, c);
   m.Finish();
 }
 
@@ -459,7 +527,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
   pass.Finish();
 
-  LoadSaa(top.Sub("saa"), &s.saa);
+  LoadSaa(top.Sub("saa"), s.gains.max_tilt_deg, &s.saa);
   // Off or on, a rate above the physics rate would be a tick of zero steps.
   if (s.saa.perception_hz > s.rates.physics_hz) top.Sub("saa").Fail("perception_hz", "must divide rates.physics_hz");
   LoadExplore(top.Sub("explore"), &s.explore);

@@ -10,9 +10,31 @@ SenseAvoid::SenseAvoid(const mjModel* m, const Vehicle& vehicle, const Scenario&
   }
 }
 
+guidance::Guidance& SenseAvoid::Guide(guidance::Guidance& base) {
+  const SaaParams& p = sc_.saa.params;
+  if (p.mode != SaaMode::kPredictive) return base;
+  // The explorer replans on the loop's clock, which the governor's scaled clock would
+  // desynchronise: explorations are evaded but not governed.
+  predictive_ = std::make_unique<guidance::PredictiveGuidance>(base, p.predict.evasion.reference, p.predict.governor,
+                                                               !sc_.explore.enabled);
+  return *predictive_;
+}
+
 void SenseAvoid::Act(double t, double dt, const control::BodyState& s, guidance::Guidance& guide) {
   while (!pending_.empty() && pending_.front().first <= t + 0.5 * dt) {
     const Decision& dec = pending_.front().second;
+    if (dec.predictive) {
+      // A new setpoint restarts the flyable reference (tolerance 0: the predictive SAA
+      // keeps its setpoint exactly while it holds); a brake is a setpoint too (its stop).
+      if (dec.avoid.kind == avoid::AvoidKind::kContinue) {
+        guide.Resume(t, s);
+      } else if (guide.Avoid(t, s, dec.setpoint_W, 0)) {
+        metrics_.AddCommand(t, dec.avoid.kind);
+      }
+      if (predictive_) predictive_->Govern(dec.predictive->d_free);
+      pending_.pop_front();
+      continue;
+    }
     switch (dec.avoid.kind) {
       case avoid::AvoidKind::kAvoid:
         // A setpoint within one lattice step of the one being flown is the same command.
@@ -34,7 +56,9 @@ void SenseAvoid::Act(double t, double dt, const control::BodyState& s, guidance:
 
 void SenseAvoid::Frame(mjData* d, const control::BodyState& s, const Eigen::Vector3d& target_W) {
   const bool images = diagnostics_ != nullptr;
-  PerceptionFrame f = perception_.Process(d, s.R_WB, s.p_WB, target_W, scorer_.ScoreNext(), images);
+  std::optional<predict::RefState> flown;
+  if (predictive_) flown = predictive_->flown();
+  PerceptionFrame f = perception_.Process(d, s, target_W, flown, scorer_.ScoreNext(), images);
   scorer_.Score(&f, images);
   metrics_.AddFrame(f);
   if (f.dropped) return;

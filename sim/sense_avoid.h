@@ -11,6 +11,7 @@
 #include <mujoco/mujoco.h>
 
 #include "core/guidance/guidance.h"
+#include "core/guidance/predictive_guidance.h"
 #include "sim/diagnostics.h"
 #include "sim/perception.h"
 #include "sim/runner.h"
@@ -26,7 +27,12 @@ class SenseAvoid {
   // Throws InputError if the vehicle has no stereo pairs.
   SenseAvoid(const mjModel* m, const Vehicle& vehicle, const Scenario& sc, const RunOptions& opt, SaaMetrics* metrics);
 
-  // Decisions whose latency has passed by time t (within half a physics step dt) act on guide.
+  // What the loop must fly: base itself in the paper mode; in the predictive mode a
+  // wrapper of it (guidance::PredictiveGuidance, owned here) that flies the evasions and
+  // governs the speed. base must outlive this.
+  guidance::Guidance& Guide(guidance::Guidance& base);
+  // Decisions whose latency has passed by time t (within half a physics step dt) act on
+  // guide (what Guide returned).
   void Act(double t, double dt, const control::BodyState& s, guidance::Guidance& guide);
   // A perception frame at d's time, heading for target_W (the guidance's W_n).
   void Frame(mjData* d, const control::BodyState& s, const Eigen::Vector3d& target_W);
@@ -42,6 +48,7 @@ class SenseAvoid {
   Perception perception_;
   Scorer scorer_;
   std::unique_ptr<Diagnostics> diagnostics_;  // when images are asked for
+  std::unique_ptr<guidance::PredictiveGuidance> predictive_;  // predictive mode: set by Guide
   std::deque<std::pair<double, Decision>> pending_;  // (when it acts [s], decision), oldest first
 };
 

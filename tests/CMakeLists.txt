@@ -23,7 +23,7 @@ foreach(src IN LISTS SAA_TESTS)
   # The long closed-loop flights (whole scenarios with cameras) are labelled, so the
   # sanitized stage of scripts/test can leave them out.
   set(labels unit)
-  if(name MATCHES "^sim_(saa_closed_loop|closed_loop|explore)_test$")
+  if(name MATCHES "^sim_(saa_closed_loop|saa_predictive|closed_loop|explore)_test$")
     set(labels closed_loop)
   endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60

@@ -118,6 +118,15 @@ TEST_F(BadInput, NanValue) {
   ExpectRejected("run " + s, {"'mission.cruise_speed_mps'", "finite"});
 }
 
+TEST_F(BadInput, UnknownSaaModeNamesItsKey) {
+  ExpectRejected("run " + Scenario(Valid() + "saa: {mode: bogus}\n"), {"'saa.mode'", "expected paper or predictive"});
+}
+
+TEST_F(BadInput, PredictiveKeyOutOfBoundsNamesItsKeyAndWhy) {
+  ExpectRejected("run " + Scenario(Valid()) + " --set saa.predict.horizon_s=0",
+                 {"saa.predict.horizon_s", "[0.1, 10]", "constant-velocity paths"});
+}
+
 TEST_F(BadInput, SetWithBadPath) {
   ExpectRejected("run " + Scenario(Valid()) + " --set 'mission..speed=3'", {"--set", "bad key path"});
 }
