@@ -117,7 +117,12 @@ bool Feasible(const Clearance& c, double s) {
 
 EvasionResult ChooseEvasion(const EvasionInput& in, const EvasionParams& p) {
   Check(p);
-  const std::vector<Eigen::Vector3d> cand = EvasionCandidates(in.p_d_W, in.t_star_s, p);
+  std::vector<Eigen::Vector3d> cand = EvasionCandidates(in.p_d_W, in.t_star_s, p);
+  if (in.current_setpoint_W && in.same_threats) {
+    const Eigen::Vector3d cur = *in.current_setpoint_W;
+    std::erase_if(cand, [&](const Eigen::Vector3d& v) { return (v - cur).norm() > p.max_reach_m; });
+    if (cand.empty()) cand.push_back(cur);
+  }
   // The current manoeuvre's offset from V_n (zero: none, no side to keep).
   const Eigen::Vector3d cur_off = in.current_setpoint_W
                                       ? Eigen::Vector3d(*in.current_setpoint_W - in.p_d_W)

@@ -83,6 +83,10 @@ struct EvasionInput {
   double t_star_s = 0;  // earliest threat's time of closest approach (for the reach) [s]
   bool all_threats_static = true;
   std::optional<Eigen::Vector3d> current_setpoint_W;  // the manoeuvre being flown, if any
+  // With a current setpoint and no new threat since it was chosen, candidates farther
+  // than max_reach_m from it are not offered: the setpoint moves by at most the reach
+  // between frames (a side flip across the drone is a jump of twice the reach).
+  bool same_threats = false;
   // True when a pair covers unit direction u_W (nullptr: everything covered).
   std::function<bool(const Eigen::Vector3d& u_W)> covered;
 };

@@ -166,6 +166,11 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   ei.t_star_s = t_star;
   ei.all_threats_static = all_static;
   if (evading_) ei.current_setpoint_W = current_setpoint_W_;
+  std::vector<int> ids;
+  for (const ThreatEntry& e : d.threats) ids.push_back(e.track_id);
+  std::sort(ids.begin(), ids.end());
+  ei.same_threats = std::includes(threat_ids_.begin(), threat_ids_.end(), ids.begin(), ids.end());
+  threat_ids_ = ids;
   ei.covered = [&](const Eigen::Vector3d& u_W) {
     return coverage_.CoversDirection_B(in.R_WB.transpose() * u_W);
   };

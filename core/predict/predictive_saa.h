@@ -116,6 +116,7 @@ class PredictiveSaa {
   bool evading_ = false;
   bool braking_ = false;  // the current manoeuvre is a brake (its hold point is kept)
   Eigen::Vector3d current_setpoint_W_ = Eigen::Vector3d::Zero();
+  std::vector<int> threat_ids_;  // track ids of the last frame's threats, ascending
 };
 
 }  // namespace saa::predict
