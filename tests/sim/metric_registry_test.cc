@@ -7,6 +7,8 @@
 #include <fstream>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -39,9 +41,12 @@ TEST(MetricRegistry, EveryWrittenFieldIsRegisteredAndEveryRegisteredOneIsWritten
   std::set<std::string> written;
   // Short flights: a second of each is enough to write every field (an encounter's
   // record comes from a campaign scenario).
-  for (const char* scenario : {"scenarios/waypoints.yaml", "scenarios/noisy_tree.yaml", "scenarios/explore_city.yaml",
-                               "scenarios/campaigns/throw_hover.yaml"}) {
-    Simulation sim(LoadScenario(kSrc + "/" + scenario));
+  // (scenario, overrides): the predictive mode writes its own record.
+  const std::pair<const char*, std::vector<std::string>> flights[] = {
+      {"scenarios/waypoints.yaml", {}}, {"scenarios/noisy_tree.yaml", {}}, {"scenarios/explore_city.yaml", {}},
+      {"scenarios/campaigns/throw_hover.yaml", {}}, {"scenarios/thrown_box.yaml", {"saa.mode=predictive"}}};
+  for (const auto& [scenario, sets] : flights) {
+    Simulation sim(LoadScenario(kSrc + "/" + scenario, sets));
     RunResult r = sim.Run(1.0);
     r.metrics["batch"] = {{"repeat", 0}, {"drawn", nlohmann::json::array()}};  // as batch and run --batch-repeat add
     for (const std::string& k : Keys(r.metrics)) {
