@@ -54,7 +54,8 @@ Recorder::Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc,
       sc_(sc),
       truth_(truth),
       logs_(logs),
-      saa_metrics_(sc.metrics.near_miss_m, sc.saa.params.avoid.bubble_radius_m, &logs->clearance(), &logs->decisions()),
+      saa_metrics_(sc.metrics.near_miss_m, sc.saa.params.avoid.bubble_radius_m, &logs->clearance(), &logs->decisions(),
+                   sc.saa.params.mode == SaaMode::kPredictive),
       taxonomy_(m, vehicle.body_id, sc, truth, d),
       obstacles_(nlohmann::json::array()) {
   logs_->trajectory().Append(TrajectoryHeader(vehicle.rotors.size()));

@@ -15,8 +15,10 @@ namespace saa::sim {
 
 class SaaMetrics {
  public:
-  // clearance, decisions: where the rows of clearance.csv and decisions.csv go.
-  SaaMetrics(double near_miss_m, double bubble_radius_m, CsvLog* clearance, CsvLog* decisions);
+  // clearance, decisions: where the rows of clearance.csv and decisions.csv go;
+  // predictive: the predictive SAA flies (decisions.csv gets its columns, metrics.json its block).
+  SaaMetrics(double near_miss_m, double bubble_radius_m, CsvLog* clearance, CsvLog* decisions,
+             bool predictive = false);
 
   // One control step of ground truth: obstacle clearance, and the distance from the
   // CoM to the nearest obstacle surface (inside the bubble when < s). dt is the step.
@@ -30,6 +32,8 @@ class SaaMetrics {
   void Write(nlohmann::json& j, bool saa_enabled) const;
 
  private:
+  std::string AddPredictive(const predict::PredictiveDecision& p);  // records it; returns its row columns
+
   double near_miss_m_, bubble_m_;
   CsvLog *clearance_csv_, *decisions_csv_;
   double min_clearance_ = INFINITY, min_ground_ = INFINITY;
@@ -43,6 +47,12 @@ class SaaMetrics {
   double bad1_sum_ = 0, density_sum_ = 0;
   int scored_ = 0, scored_frames_ = 0;  // stereo scores (pairs), scored frames
   std::vector<double> census_, match_, og_, cc_, temporal_, avoid_, render_;  // [ms] per frame
+  // The predictive mode's record: most tracks (moving ones) in a frame, frames with a
+  // threat and with no feasible evasion, the smallest t* and predicted miss of a threat,
+  // the largest speed-aware bubble of one.
+  bool predictive_ = false;
+  int max_tracks_ = 0, max_moving_ = 0, threat_frames_ = 0, infeasible_frames_ = 0;
+  double min_t_cpa_ = INFINITY, min_miss_ = INFINITY, max_bubble_eff_ = 0;
 };
 
 }  // namespace saa::sim

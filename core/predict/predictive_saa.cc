@@ -124,8 +124,18 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   }
   d.times.governor_ms = MsSince(t0);
 
+  // The reference being flown: the caller's when it says (its evasion started when the
+  // decision took effect, a latency after this model's), else this model of it.
+  const auto flown_now = [&] {
+    if (in.flown_reference) return *in.flown_reference;
+    if (evading_) return reference_.StateAt(in.t_s);
+    RefState m;
+    m.p = in.p_WB;
+    m.v = in.v_WB_W;
+    return m;
+  };
   if (d.threats.empty() && evading_) {
-    const RefState now = reference_.StateAt(in.t_s);
+    const RefState now = flown_now();
     if (now.v.norm() >= params_.settle_speed_mps ||
         (now.p - current_setpoint_W_).norm() >= params_.settle_distance_m) {
       d.kind = braking_ ? avoid::AvoidKind::kBrake : avoid::AvoidKind::kAvoid;
@@ -143,15 +153,7 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   }
 
   t0 = std::chrono::steady_clock::now();
-  RefState start;
-  if (evading_) {
-    start = reference_.StateAt(in.t_s);
-  } else if (in.flown_reference) {
-    start = *in.flown_reference;
-  } else {
-    start.p = in.p_WB;
-    start.v = in.v_WB_W;
-  }
+  const RefState start = flown_now();
   EvasionParams ep = params_.evasion;
   ep.static_cell_pad_m = params_.static_cell_pad_m;
   ep.floor_z_W = in.p_WB.z() - in.altitude_m + params_.min_altitude_m;
@@ -164,6 +166,11 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   ei.t_star_s = t_star;
   ei.all_threats_static = all_static;
   if (evading_) ei.current_setpoint_W = current_setpoint_W_;
+  std::vector<int> ids;
+  for (const ThreatEntry& e : d.threats) ids.push_back(e.track_id);
+  std::sort(ids.begin(), ids.end());
+  ei.same_threats = std::includes(threat_ids_.begin(), threat_ids_.end(), ids.begin(), ids.end());
+  threat_ids_ = ids;
   ei.covered = [&](const Eigen::Vector3d& u_W) {
     return coverage_.CoversDirection_B(in.R_WB.transpose() * u_W);
   };
