@@ -3,7 +3,12 @@
 // (the hover point, the waypoint past the tree) reached; the flyable evasive reference
 // keeps tilt under 60 deg and the reference continuous, and consecutive avoid setpoints
 // move by at most the evasion's reach unless a new threat appears.
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -19,12 +24,31 @@ namespace {
 
 const std::string kSrc = SAA_SOURCE_DIR;
 
-RunResult Fly(const std::string& scenario, std::vector<std::string> sets) {
+struct Flight {
+  RunResult result;
+  std::string decisions_csv, trajectory_csv;  // the run's decisions.csv and trajectory.csv
+};
+
+Flight Fly(const std::string& scenario, std::vector<std::string> sets) {
   sets.push_back("saa.mode=predictive");
   Simulation sim(LoadScenario(kSrc + "/scenarios/" + scenario, sets));
-  RunResult r = sim.Run();
-  EXPECT_NE(r.outcome, Outcome::kCrash) << r.reason;
-  return r;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("saa_predictive_" + std::to_string(::getpid()) + "_" + scenario);
+  Flight f;
+  {
+    RunLogs logs(dir.string(), "--out");
+    RunOptions opt;
+    opt.logs = &logs;
+    f.result = sim.Run(opt);
+    logs.Commit();
+  }
+  for (auto [name, text] : {std::pair{"decisions.csv", &f.decisions_csv}, {"trajectory.csv", &f.trajectory_csv}}) {
+    std::ifstream in(dir / name);
+    text->assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::filesystem::remove_all(dir);
+  EXPECT_NE(f.result.outcome, Outcome::kCrash) << f.result.reason;
+  return f;
 }
 
 // decisions.csv as rows of named fields.
@@ -50,20 +74,27 @@ std::vector<std::map<std::string, std::string>> Rows(const std::string& csv) {
 }
 
 // The flight's evasions: tilt, reference continuity and setpoint steps.
-void ExpectFlyable(const RunResult& r) {
+void ExpectFlyable(const Flight& f) {
+  const RunResult& r = f.result;
   EXPECT_LT(r.metrics["max_tilt_deg"].get<double>(), 60.0);
   // The reference never steps: between log samples it moves about v dt. A resume starts
   // the mission from the vehicle's position, so the tracking error (a few cm) may show.
   double worst = 0;
-  for (size_t k = 1; k < r.trajectory.size(); ++k) {
-    const TrajectorySample &a = r.trajectory[k - 1], &b = r.trajectory[k];
-    const double step = (b.p_ref_W - a.p_ref_W).norm() - 0.5 * (a.v_ref_W + b.v_ref_W).norm() * (b.t - a.t);
+  const auto traj = Rows(f.trajectory_csv);
+  auto vec = [](const std::map<std::string, std::string>& row, const char* x, const char* y, const char* z) {
+    return Eigen::Vector3d(std::stod(row.at(x)), std::stod(row.at(y)), std::stod(row.at(z)));
+  };
+  for (size_t k = 1; k < traj.size(); ++k) {
+    const auto &a = traj[k - 1], &b = traj[k];
+    const double dt = std::stod(b.at("t")) - std::stod(a.at("t"));
+    const double step = (vec(b, "ref_px", "ref_py", "ref_pz") - vec(a, "ref_px", "ref_py", "ref_pz")).norm() -
+                        0.5 * (vec(a, "ref_vx", "ref_vy", "ref_vz") + vec(b, "ref_vx", "ref_vy", "ref_vz")).norm() * dt;
     worst = std::max(worst, step);
   }
   EXPECT_LT(worst, 0.15) << "the reference stepped";
   // Consecutive evasive setpoints: within the reach unless the threats grew.
   const double reach_m = predict::EvasionParams{}.max_reach_m;
-  const auto rows = Rows(r.decisions_csv);
+  const auto rows = Rows(f.decisions_csv);
   int evasive = 0;
   for (size_t k = 1; k < rows.size(); ++k) {
     const auto &a = rows[k - 1], &b = rows[k];
@@ -79,15 +110,15 @@ void ExpectFlyable(const RunResult& r) {
 }
 
 TEST(PredictiveSaa, DodgesTheThrownBoxWithAFlyableReference) {
-  const RunResult r = Fly("thrown_box.yaml", {"duration_s=9"});
-  const nlohmann::json& m = r.metrics;
+  const Flight f = Fly("thrown_box.yaml", {"duration_s=9"});
+  const nlohmann::json& m = f.result.metrics;
   EXPECT_FALSE(m["collided"].get<bool>()) << m["collisions"].dump();
   EXPECT_FALSE(m["ground_contact"].get<bool>());
   EXPECT_GT(m["avoid_commands"].get<int>(), 0);
   // The box was tracked as a moving object.
   EXPECT_GE(m["predictive"]["max_moving_tracks"].get<int>(), 1);
   EXPECT_TRUE(m["goal_reached"].get<bool>());
-  ExpectFlyable(r);
+  ExpectFlyable(f);
 }
 
 // The tree is kept out of the bubble, but the waypoint behind it is not reached: eq. 7's
@@ -95,13 +126,13 @@ TEST(PredictiveSaa, DodgesTheThrownBoxWithAFlyableReference) {
 // and every candidate within reach of a drone stopped there leaves the straight line on
 // to the waypoint blocked by the trunk and the canopy, so the drone waits in front of it.
 TEST(PredictiveSaa, KeepsTheTreeOutOfTheBubble) {
-  const RunResult r = Fly("tree_approach.yaml", {"duration_s=8"});
-  const nlohmann::json& m = r.metrics;
+  const Flight f = Fly("tree_approach.yaml", {"duration_s=8"});
+  const nlohmann::json& m = f.result.metrics;
   EXPECT_FALSE(m["collided"].get<bool>()) << m["collisions"].dump();
   EXPECT_FALSE(m["ground_contact"].get<bool>());
   EXPECT_GT(m["avoid_commands"].get<int>(), 0);
   EXPECT_GT(m["min_clearance_m"].get<double>(), 0.5);  // clear of a near miss
-  ExpectFlyable(r);
+  ExpectFlyable(f);
 }
 
 }  // namespace

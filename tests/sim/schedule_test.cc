@@ -57,7 +57,9 @@ TEST_P(ScheduleTicks, EachRateTicksAsOftenAsItSays) {
   EXPECT_EQ(n.depth, std::lround(2 * c.depth));
   EXPECT_EQ(n.log, std::lround(2 * c.log));
   for (long k = 0; k < s.steps(); ++k) {
-    if (s.perception(k) || s.depth(k) || s.log(k)) EXPECT_TRUE(s.control(k)) << "step " << k;
+    if (s.perception(k) || s.depth(k) || s.log(k)) {
+      EXPECT_TRUE(s.control(k)) << "step " << k;
+    }
   }
 }
 INSTANTIATE_TEST_SUITE_P(Rates, ScheduleTicks,
