@@ -30,7 +30,8 @@ over the run; the rest are listed as links.
 Timing (wall time, real-time factor, per-stage p50/p95) is read from each run's
 metrics.json, never from summary.csv/json.
 
-Campaigns: when DIR has stats.json (`saa_sim summarize` writes it), a campaign section
+Campaigns: when DIR has stats.json (`saa_sim summarize` writes it) and its runs include
+SAA-off twins or several configurations (or --by is given), a campaign section
 shows its groups (rates, Wilson intervals, risk ratio), the configurations side by
 side, clearance CDFs with and without SAA (from each run's metrics.json), the envelope
 heat map of `saa_sim stats DIR --by KEY[:BINS]` on two drawn keys (--by, once or twice;
@@ -1257,6 +1258,12 @@ def main():
         return 2
 
 
+def is_campaign(runs):
+    """Whether the batch flew SAA-off twins or several configurations (a campaign)."""
+    batch = [r.metrics.get("batch") for r in runs]
+    return any(isinstance(b, dict) and (b.get("twin") or b.get("config")) for b in batch)
+
+
 def write_report(args):
     folder = args.dir.rstrip("/") or "/"
     runs, single = find_runs(folder)
@@ -1264,6 +1271,8 @@ def write_report(args):
     by_run = regress_by_run(regress)
 
     groups = None if single else load_stats(folder)
+    if groups is not None and not (args.by or is_campaign(runs)):
+        groups = None  # a suite without twins or configurations: its groups say what the summary says
     if groups is not None:  # the envelope first: a --by key no run drew is bad input, before any plot
         envelope, envelope_note = load_envelope(args, folder, *envelope_keys(args, runs))
     elif args.by:

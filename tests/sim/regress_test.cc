@@ -69,7 +69,12 @@ TEST_F(Regress, CatchesWorseClearanceAndACollision) {
   const nlohmann::json report = Read(current / "regress.json");
   for (const auto& row : report["rows"]) {
     if (row["verdict"] != "REGRESSION") continue;
-    EXPECT_EQ(row["run"], "tree_approach");
+    const std::string run = row["run"];
+    if (run.rfind("group ", 0) == 0) {  // the baseline has stats.json: its group may regress too
+      EXPECT_NE(run.find("tree_approach"), std::string::npos) << run;
+      continue;
+    }
+    EXPECT_EQ(run, "tree_approach");
     flagged += row["metric"] == "min_clearance_m" || row["metric"] == "collided";
   }
   EXPECT_EQ(flagged, 2);

@@ -62,11 +62,13 @@ TEST(SaaOff, ThrownBoxHitsTheDrone) {
 }
 
 TEST(NoisyTree, FiltersRejectNoiseWhileTheTreeStaysFound) {
-  const nlohmann::json noisy = Fly("noisy_tree.yaml", {});
+  // Every frame scored, so the noise counts cover the whole flight (the default scores
+  // one in five).
+  const nlohmann::json noisy = Fly("noisy_tree.yaml", {"metrics.score_every_frames=1"});
   // The same flight without noise, as the recall reference.
-  const nlohmann::json clean = Fly("noisy_tree.yaml", {"noise.image_sigma=0", "noise.right_offset_steps=0",
-                                                      "noise.blobs_per_frame=0", "noise.drop_prob=0",
-                                                      "noise.attitude_sigma_deg=0"});
+  const nlohmann::json clean = Fly("noisy_tree.yaml", {"metrics.score_every_frames=1", "noise.image_sigma=0",
+                                                      "noise.right_offset_steps=0", "noise.blobs_per_frame=0",
+                                                      "noise.drop_prob=0", "noise.attitude_sigma_deg=0"});
   EXPECT_FALSE(noisy["collided"].get<bool>());
   EXPECT_TRUE(noisy["goal_reached"].get<bool>());
   EXPECT_GT(noisy["noise_cells_injected"].get<int>(), 100);

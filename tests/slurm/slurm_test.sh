@@ -18,7 +18,8 @@
 #      ratios) are byte-identical, as are summary.csv and summary.json.
 #   4. A killed array: 2 long runs, one at a time (--max-running 1, --no-wait); the
 #      running task is cancelled. `saa_sim summarize` exits 1 and lists both runs as
-#      crashes: the killed one (no metrics.json) and the one that never started.
+#      not results: the cancelled one is interrupted (or a crash if killed before it could
+#      record itself), the one that never started a crash.
 # On exit, success or not, every job is cancelled and the daemons are stopped by
 # their process ids and waited for; a daemon still alive fails the test. Missing
 # Slurm or munge binaries fail the test (scripts/setup installs them), never skip it.
@@ -275,7 +276,10 @@ status=0
 ((status == 1)) || fail "summarize of the cancelled array exited ${status}, not 1"
 rows="$(tail -n +2 "${tmp}/killed/summary.csv")"
 (($(grep -c . <<<"${rows}") == 2)) || fail "the cancelled array's summary has not 2 rows: ${rows}"
-grep -q ',crash,no metrics.json: killed' <<<"${rows}" || fail "the killed run is no crash row: ${rows}"
+# Cancelled while it flew: SIGTERM, so it recorded what it flew as interrupted (a
+# resume flies it again); a task killed before it could is a crash row.
+grep -Eq ',(interrupted,interrupted by SIGTERM|crash,no metrics.json: killed)' <<<"${rows}" ||
+  fail "the cancelled run is neither interrupted nor a crash row: ${rows}"
 grep -q ',crash,missing: the run never started' <<<"${rows}" || fail "the run that never ran is no crash row: ${rows}"
-step "the killed run and the one that never started are crashes in the summary"
+step "the cancelled run is interrupted and the one that never started a crash in the summary"
 step "PASS"
