@@ -1,7 +1,8 @@
-# shellcheck shell=bash disable=SC2154  # tmp, chromium and python are the caller's
+# shellcheck shell=bash disable=SC2154  # tmp, saa_sim, chromium and python are the caller's
 # Checks shared by the report's browser tests (tests/report/*_test.sh source this file).
-# The caller sets tmp (a scratch folder), chromium, python and a fail MESSAGE function.
+# The caller sets tmp (a scratch folder), saa_sim, chromium, python and a fail MESSAGE function.
 #
+#   require_tools         fails unless saa_sim is built and chromium and matplotlib are installed
 #   page_refs PAGE        no http:// or https:// anywhere in PAGE, no external resource
 #                         tags, every src and href a relative path to a local file that
 #                         exists or a #fragment naming an id on the page; prints the
@@ -12,6 +13,12 @@
 #                         page's own script writes data-images-loaded and
 #                         data-images-total into <body> on load (read back with --dump-dom);
 #                         prints "loaded/total"
+
+require_tools() {
+  [ -x "${saa_sim}" ] || fail "${saa_sim} is missing (build first)"
+  [ -x "${chromium}" ] || fail "${chromium} is missing (scripts/setup installs Debian's chromium)"
+  "${python}" -c 'import matplotlib' 2>/dev/null || fail "${python} cannot import matplotlib (scripts/setup installs it)"
+}
 
 page_refs() {
   "${python}" - "$1" <<'PY' || fail "links and images of $1"

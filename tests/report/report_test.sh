@@ -32,9 +32,7 @@ fail() {
 }
 # shellcheck source=SCRIPTDIR/browser.sh
 . "${src}/tests/report/browser.sh"
-[ -x "${saa_sim}" ] || fail "${saa_sim} is missing (build first)"
-[ -x "${chromium}" ] || fail "${chromium} is missing (scripts/setup installs Debian's chromium)"
-"${python}" -c 'import matplotlib' 2>/dev/null || fail "${python} cannot import matplotlib (scripts/setup installs it)"
+require_tools
 
 tmp="$(mktemp -d)"
 trap 'rm -rf "${tmp}"' EXIT
