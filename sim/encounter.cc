@@ -361,15 +361,7 @@ EncounterSpec LoadEncounter(const YAML::Node& node, const std::string& file, con
 }
 
 void DrawEncounter(const EncounterSpec& spec, std::mt19937_64* rng, std::vector<std::string>* draws) {
-  for (const auto& [k, p] : spec.params) {
-    if (p.range) {
-      draws->push_back("encounter." + k + "=" +
-                       Format(std::uniform_real_distribution<double>(p.range->first, p.range->second)(*rng)));
-    } else if (!p.choices.empty()) {
-      draws->push_back("encounter." + k + "=" +
-                       p.choices[std::uniform_int_distribution<size_t>(0, p.choices.size() - 1)(*rng)]);
-    }
-  }
+  DrawParams("encounter", spec.params, rng, draws);
 }
 
 void CheckEncounter(const Scenario& sc) {

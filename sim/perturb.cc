@@ -121,15 +121,7 @@ PerturbSpec LoadPerturb(const YAML::Node& node, const std::string& file, const s
 }
 
 void DrawPerturb(const PerturbSpec& spec, std::mt19937_64* rng, std::vector<std::string>* draws) {
-  for (const auto& [k, p] : spec.params) {
-    if (p.range) {
-      draws->push_back("perturb." + k + "=" +
-                       FormatNumber(std::uniform_real_distribution<double>(p.range->first, p.range->second)(*rng)));
-    } else if (!p.choices.empty()) {
-      draws->push_back("perturb." + k + "=" +
-                       p.choices[std::uniform_int_distribution<size_t>(0, p.choices.size() - 1)(*rng)]);
-    }
-  }
+  DrawParams("perturb", spec.params, rng, draws);
 }
 
 GaussMarkov3::GaussMarkov3(const Eigen::Vector3d& sigma, double tau_s, std::mt19937_64* rng)
