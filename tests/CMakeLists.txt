@@ -35,6 +35,9 @@ foreach(src IN LISTS SAA_TESTS)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "LP_NUM_THREADS=1" LABELS ${labels})
 endforeach()
+# The controller's closed-loop test also flies the waypoint reference (a short leg's
+# end in hover), the pair the simulator flies.
+target_link_libraries(core_control_closed_loop_test PRIVATE saa_core_guidance)
 
 file(GLOB SAA_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cc)
 if(SAA_SANITIZE)

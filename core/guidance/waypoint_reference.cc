@@ -7,6 +7,13 @@
 namespace saa::guidance {
 namespace {
 
+// The shortest acceleration (and deceleration) phase of a leg [s]. The attitude loop
+// settles in about 0.3 s (LeeGains: 14 rad/s, damping 0.75); a phase much shorter
+// than that asks for a tilt the vehicle cannot follow: a 5 cm resume leg planned at
+// the acceleration limit alone has Ta = 0.22 s and a snap of 800 m/s^4, and tilts the
+// M100 17 deg. Legs longer than max_accel / 8 (0.25 m at 2 m/s^2) are not affected.
+constexpr double kMinAccelPhase_s = 0.5;
+
 // Wraps an angle to (-pi, pi].
 double WrapAngle(double a) { return std::remainder(a, 2 * M_PI); }
 
@@ -29,17 +36,30 @@ LegProfile PlanLeg(double length, double max_speed, double max_accel) {
   LegProfile leg;
   leg.length = std::max(length, 0.0);
   if (leg.length == 0) return leg;
-  // Peak acceleration A = 2 v / Ta; both phases cover v Ta.
+  // Peak acceleration A = 2 v / Ta; both phases cover v Ta. A short leg keeps
+  // Ta >= kMinAccelPhase_s at a lower speed (v = L / Ta) and acceleration.
   leg.speed = std::min(max_speed, std::sqrt(0.5 * leg.length * max_accel));
   leg.t_accel = 2 * leg.speed / max_accel;
+  if (leg.t_accel < kMinAccelPhase_s) {
+    leg.t_accel = kMinAccelPhase_s;
+    leg.speed = std::min(leg.speed, leg.length / kMinAccelPhase_s);
+  }
   leg.duration = 2 * leg.t_accel + (leg.length - leg.speed * leg.t_accel) / leg.speed;
   return leg;
 }
 
 Eigen::Matrix<double, 5, 1> SampleLeg(const LegProfile& leg, double t) {
   Eigen::Matrix<double, 5, 1> out = Eigen::Matrix<double, 5, 1>::Zero();
-  if (leg.length == 0) return out;
-  t = std::clamp(t, 0.0, leg.duration);
+  if (leg.length == 0 || t < 0) return out;
+  // At and after the end, at rest: every derivative 0. The profile's snap jumps at its
+  // phase boundaries (the acceleration is 1 - cos), so evaluating the last phase at its
+  // end would hold a snap of A w^2 / 2 for ever; the flatness feed-forward turns that
+  // into a constant angular acceleration of about snap / g, which on a short leg
+  // (w = 2 pi / Ta, Ta tens of ms) saturates the rotors and flips the vehicle.
+  if (t >= leg.duration) {
+    out(0) = leg.length;
+    return out;
+  }
   const double A = 2 * leg.speed / leg.t_accel;
   const double t_decel = leg.duration - leg.t_accel;
   if (t <= leg.t_accel) return AccelPhase(A, leg.t_accel, t);

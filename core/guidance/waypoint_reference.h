@@ -32,8 +32,10 @@ struct LegProfile {
   double t_accel = 0;    // Ta [s], the acceleration (and deceleration) phase
   double duration = 0;   // 2 Ta + cruise time [s]
 };
+// The fastest leg within the limits whose acceleration phase lasts at least 0.5 s
+// (shorter ones the attitude loop cannot follow; only legs under max_accel / 8 [m] slow).
 LegProfile PlanLeg(double length, double max_speed, double max_accel);
-// s, ds/dt, ..., d4s/dt4 at time t in [0, duration] (clamped outside).
+// s, ds/dt, ..., d4s/dt4 at time t: at rest at 0 before the leg and at L from its end on.
 Eigen::Matrix<double, 5, 1> SampleLeg(const LegProfile& leg, double t);
 
 class WaypointReference {

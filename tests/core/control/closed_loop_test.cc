@@ -13,6 +13,7 @@
 
 #include "core/control/lee_controller.h"
 #include "core/control/mixer.h"
+#include "core/guidance/waypoint_reference.h"
 
 namespace saa::control {
 namespace {
@@ -175,6 +176,28 @@ TEST(ClosedLoopTest, TracksCircleAfterTransient) {
     // controller does not model costs nothing; the start-up error has decayed by e^-18.
     // What is left is the 500 Hz zero-order hold's ripple, ~1e-7 m; 1e-5 allows for it.
     EXPECT_LT(max_err, 1e-5) << veh.body.mass_kg;
+  }
+}
+
+TEST(ClosedLoopTest, ShortLegEndsInAStillHover) {
+  // A leg of a few millimetres, as a resume next to the waypoint plans: its profile is
+  // tens of ms long, with a peak snap near 1e4 m/s^4. The vehicle must come to rest at
+  // the waypoint, level; a reference that holds the last phase's snap after the leg
+  // asks for a constant ~1e3 rad/s^2 of angular acceleration and flips the M100.
+  for (const double L : {0.004, 0.05}) {
+    const guidance::WaypointReference leg(Eigen::Vector3d(0, 0, 2), 0,
+                                          {{Eigen::Vector3d(L, 0, 2), 0}}, guidance::ReferenceLimits{});
+    SimState x;
+    x.p = {0, 0, 2};
+    x.u.setConstant(M100().body.mass_kg * kGravity / 4);
+    Log log;
+    const SimState end = Simulate(
+        M100(), x, 3.0, [&](double t) { return leg.Sample(t); }, &log);
+    // The leg's own kick tilts the vehicle by well under a degree (0.3 deg at 4 mm):
+    // 5 deg is far above it and far below a flip.
+    EXPECT_LT(log.max_tilt_rad, 5 * M_PI / 180) << L;
+    // 3 s after a leg of at most 0.13 s, settled as in the step test (e^-9 of a mm).
+    EXPECT_LT((end.p - Eigen::Vector3d(L, 0, 2)).norm(), 1e-5) << L;
   }
 }
 

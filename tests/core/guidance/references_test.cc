@@ -33,6 +33,20 @@ TEST(LegProfileTest, RespectsSpeedAndAccelerationLimits) {
   }
 }
 
+TEST(LegProfileTest, AtRestFromTheEndOn) {
+  // The 1 - cos acceleration has a snap of A w^2 / 2 at its phase ends; after the leg
+  // the reference must hold still, or the flatness feed-forward keeps turning the
+  // vehicle (a 4 mm leg, as a resume next to the waypoint gives, has w near 100 rad/s).
+  for (const double L : {0.004, 0.5, 30.0}) {
+    const LegProfile leg = PlanLeg(L, 2.0, 2.0);
+    for (const double t : {leg.duration, leg.duration + 1e-3, leg.duration + 100}) {
+      const auto s = SampleLeg(leg, t);
+      EXPECT_EQ(s(0), L) << L << " t=" << t;
+      EXPECT_EQ(s.tail<4>().norm(), 0.0) << L << " t=" << t;
+    }
+  }
+}
+
 TEST(LegProfileTest, DerivativesMatchNumericDifferentiation) {
   const LegProfile leg = PlanLeg(6.0, 2.0, 1.5);
   const double h = 1e-5;
