@@ -140,7 +140,8 @@ TEST_F(CampaignStats, SaaOnGroupsCountTheFailureTaxonomy) {
   EXPECT_EQ(row_off.substr(row_off.size() - off_tail.size()), off_tail) << row_off;
   // The breakdown counts it per cell: all five collisions are at speeds 1-2 m/s.
   ASSERT_EQ(Exec("stats " + d.string() + " --by speed_mps:2").first, 0);
-  for (const auto& cell : Read(d / "stats_by.json")["cells"]) {
+  const nlohmann::json by = Read(d / "stats_by.json");  // a range-for over a temporary's member would dangle
+  for (const auto& cell : by["cells"]) {
     if (cell["saa"] != "on") {
       EXPECT_TRUE(cell["taxonomy"].is_null()) << cell.dump();
       continue;
