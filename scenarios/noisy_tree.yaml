@@ -36,4 +36,10 @@ noise:
   blob_radius_px: 6
   drop_prob: 0.05           # one frame in twenty is lost
   attitude_sigma_deg: 0.5   # roll/pitch error of the attitude estimate
+# The tree where tree_approach puts it, drawn per repeat like there, so the
+# repeats are different encounters as well as different noise.
+encounter: {kind: place, object: tree, along_m: 6, cross_m: 0}
+vary:
+  - {key: encounter.along_m, range: [5.5, 6.5]}
+  - {key: encounter.cross_m, range: [-0.15, 0.15]}
 pass: {no_collision: true, reach_goal: true}
