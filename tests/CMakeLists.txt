@@ -51,7 +51,7 @@ foreach(src IN LISTS SAA_BENCHES)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
 
-# --- Report (issue 5) -------------------------------------------------------------
+# --- Report ----------------------------------------------------------------------
 # scripts/report's page in headless Chromium: a short batch with diagnostic images,
 # the report against tests/data/baseline_short, then the page's local links, a
 # screenshot and the count of images that loaded (tests/report/report_test.sh).
@@ -66,7 +66,7 @@ set_tests_properties(report_browser PROPERTIES LABELS report TIMEOUT 300 ENVIRON
 add_test(NAME report_campaign
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report/campaign_report_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(report_campaign PROPERTIES LABELS report TIMEOUT 300 ENVIRONMENT "LP_NUM_THREADS=1")
-# --- Slurm (issue 5) ---------------------------------------------------------
+# --- Slurm ------------------------------------------------------------------
 # tests/slurm/slurm_test.sh brings up a throwaway single-node Slurm (munge,
 # slurmctld, slurmd on free loopback ports, all files in a temporary folder), runs
 # a 4-task job array and a 12-task campaign (twins, two configurations) through
@@ -78,7 +78,7 @@ add_test(NAME slurm_batch
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:saa_sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm_batch PROPERTIES LABELS slurm RUN_SERIAL TRUE
                      TIMEOUT 600)  # above the sum of the script's own bounded waits
-# --- Fuzzing (issue 15) ------------------------------------------------------
+# --- Fuzzing --------------------------------------------------------------
 # tests/fuzz/fuzz.py: 200 seeded mutants of the scenarios and of the command line
 # (each run capped at 0.2 s of simulated time), every one of which must exit 0/1,
 # 2 with one line and no output, or 3 with metrics.json. About a minute on 2 cores;

@@ -1,5 +1,5 @@
-// A reference the vehicle can fly, for the predictive SAA's evasive setpoints. Seed
-// 000's avoid command (Godaliyadda, Kwon, Moore, Cheng, "A Sense and Avoid Algorithm
+// A reference the vehicle can fly, for the predictive SAA's evasive setpoints. The
+// paper's avoid command (Godaliyadda, Kwon, Moore, Cheng, "A Sense and Avoid Algorithm
 // using Surround Stereo Vision for Drones", eqs. 7-8) is a position V^_{n+1}; stepping
 // the controller's reference onto it asks the geometric controller (Lee, Leok,
 // McClamroch, "Geometric tracking control of a quadrotor UAV on SE(3)", CDC 2010, eq. 15,
