@@ -62,11 +62,14 @@ const std::vector<saa::bench::StereoFrame>& NoisyFrames() {
 
 // The dense option set: today's defaults, plus the left border over its reduced
 // disparity range and a texture threshold of 0.5 (measured on these frames: the
-// texture check at 2.0 rejects 11 % of the matchable pixels, 98 % of them right).
+// texture check at 2.0 rejects 11 % of the matchable pixels, 98 % of them right),
+// raised to 1.5 times the image's noise floor (without it, 0.5 lets the noisy_tree
+// scenario's sensor noise match: gain 1.0 fails it 8 runs in 8, 1.5 passes 8 in 8).
 saa::stereo::MatcherParams DenseParams() {
   saa::stereo::MatcherParams p;
   p.border_reduced_range = true;
   p.texture_min_grad = 0.5;
+  p.texture_noise_gain = 1.5;
   return p;
 }
 
