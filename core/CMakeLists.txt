@@ -34,6 +34,11 @@ foreach(dep IN ITEMS "stereo:geometry" "guidance:control" "saa:stereo" "saa:grid
     target_link_libraries(saa_core_${user} ${SAA_CORE_SCOPE_${user}} saa_core_${used})
   endif()
 endforeach()
+# The SAA's stereo threads (saa.threads).
+find_package(Threads REQUIRED)
+if(TARGET saa_core_saa)
+  target_link_libraries(saa_core_saa ${SAA_CORE_SCOPE_saa} Threads::Threads)
+endif()
 # OctoMap (Debian liboctomap-dev) is the mapping folder's own dependency.
 if(TARGET saa_core_mapping)
   target_link_libraries(saa_core_mapping ${SAA_CORE_SCOPE_mapping} octomap)

@@ -38,7 +38,8 @@ Perception::Perception(const mjModel* m, int vehicle_body_id, const Scenario& sc
       sc_(scenario),
       renderer_(m),
       rigs_(DiscoverRigs(m, vehicle_body_id, renderer_.width(), renderer_.height())),
-      pipeline_(Rigs(rigs_), scenario.saa.params, MakeMatcher(scenario.saa.matcher, scenario.saa.params.stereo)),
+      pipeline_(Rigs(rigs_), scenario.saa.params,
+                [&scenario] { return MakeMatcher(scenario.saa.matcher, scenario.saa.params.stereo); }),
       rng_(scenario.seed ^ 0x5AA5EEDULL),
       stale_(mj_makeData(m)) {
   if (rigs_.empty()) {

@@ -37,7 +37,6 @@ constexpr Bound kBandwidth{0.01, 1000, "[rad/s] of the evasive reference"};
 constexpr Bound kAltitude{0, 1e4, "[m] up to 10 km"};
 constexpr Bound kGrey{0, 255, "[grey levels] of an 8-bit image"};
 constexpr Bound kRatio{0, 10, "a ratio of matching costs"};
-constexpr Bound kNoiseGain{0, 100, "times the noise floor's gradient; above 100 nothing an 8-bit image holds passes"};
 constexpr Bound kCellM{1e-2, 100, "[m] cell side from 1 cm to 100 m"};
 constexpr Bound kExtentM{1e-2, 1e3, "[m] up to 1 km"};
 constexpr Bound kRangeM{1e-2, 1e4, "[m] stereo depth beyond 10 km is meaningless"};
@@ -148,6 +147,8 @@ void LoadSaa(YamlMap m, double max_tilt_deg, SaaConfig* c) {
   c->latency_s = m.GetInRange("latency_s", c->latency_s, kLatency);
   c->evasive_bandwidth_radps = m.GetInRange("evasive_bandwidth_radps", c->evasive_bandwidth_radps, kBandwidth);
   c->params.min_altitude_m = m.GetInRange("min_altitude_m", c->params.min_altitude_m, kAltitude);
+  // More than one thread per pair has nothing to do; 16 is far above the three pairs.
+  c->params.threads = WholeNumber(m, "threads", c->params.threads, 1, 16);
   SaaParams& p = c->params;
   YamlMap st = m.Sub("stereo");
   p.stereo.num_disparities = WholeNumber(st, "num_disparities", p.stereo.num_disparities, 64, 256);
@@ -160,7 +161,6 @@ void LoadSaa(YamlMap m, double max_tilt_deg, SaaConfig* c) {
   p.stereo.lr_max_diff_px = WholeNumber(st, "lr_max_diff_px", p.stereo.lr_max_diff_px, 0, 64);
   p.stereo.texture_check = st.GetBool("texture_check", p.stereo.texture_check);
   p.stereo.texture_min_grad = st.GetInRange("texture_min_grad", p.stereo.texture_min_grad, kGrey);
-  p.stereo.texture_noise_gain = st.GetInRange("texture_noise_gain", p.stereo.texture_noise_gain, kNoiseGain);
   p.stereo.uniqueness_check = st.GetBool("uniqueness_check", p.stereo.uniqueness_check);
   p.stereo.uniqueness_ratio = st.GetInRange("uniqueness_ratio", p.stereo.uniqueness_ratio, kRatio);
   p.stereo.uniqueness_basin = st.GetBool("uniqueness_basin", p.stereo.uniqueness_basin);

@@ -1,7 +1,10 @@
 #include "core/saa/pipeline.h"
 
+#include <algorithm>
 #include <cmath>
+#include <exception>
 #include <stdexcept>
+#include <thread>
 
 #include "core/geometry/frames.h"
 #include "core/stereo/reproject.h"
@@ -9,12 +12,14 @@
 
 namespace saa {
 
-Pipeline::Pipeline(std::vector<geometry::StereoRig> rigs, const SaaParams& params,
-                   std::unique_ptr<stereo::StereoMatcher> matcher)
-    : rigs_(std::move(rigs)),
-      params_(params),
-      matcher_(matcher ? std::move(matcher) : std::make_unique<stereo::CensusMatcher>(params.stereo)),
-      temporal_(params.temporal) {
+Pipeline::Pipeline(std::vector<geometry::StereoRig> rigs, const SaaParams& params, const MatcherFactory& make_matcher)
+    : rigs_(std::move(rigs)), params_(params), temporal_(params.temporal) {
+  if (params_.threads < 1) throw std::invalid_argument("SaaParams.threads must be >= 1");
+  // More threads than pairs would idle.
+  const int n = std::max(1, std::min<int>(params_.threads, static_cast<int>(rigs_.size())));
+  for (int i = 0; i < n; ++i) {
+    matchers_.push_back(make_matcher ? make_matcher() : std::make_unique<stereo::CensusMatcher>(params_.stereo));
+  }
   (void)grid::MakeGridLayout(params_.grid);  // validates
   if (params_.mode == SaaMode::kPredictive) {
     predict::PredictiveParams p = params_.predict;
@@ -36,11 +41,43 @@ std::vector<cv::Mat1f> Pipeline::Match(const std::vector<StereoImages>& pairs, S
                                 std::to_string(rigs_.size()) + " rigs");
   }
   std::vector<cv::Mat1f> disparities(pairs.size());
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    matcher_->Compute(pairs[i].left, pairs[i].right, disparities[i]);
-    if (times) {
-      times->census_ms += matcher_->last_times().census_ms;
-      times->match_ms += matcher_->last_times().match_ms;
+  std::vector<stereo::StageTimes> pair_times(pairs.size());
+  // Thread k matches pairs k, k + n, ... with its own matcher.
+  const size_t n = matchers_.size();
+  auto match = [&](size_t k) {
+    for (size_t i = k; i < pairs.size(); i += n) {
+      matchers_[k]->Compute(pairs[i].left, pairs[i].right, disparities[i]);
+      pair_times[i] = matchers_[k]->last_times();
+    }
+  };
+  if (n == 1) {
+    match(0);
+  } else {
+    std::vector<std::exception_ptr> errors(n);
+    std::vector<std::thread> workers;
+    for (size_t k = 1; k < n; ++k) {
+      workers.emplace_back([&, k] {
+        try {
+          match(k);
+        } catch (...) {
+          errors[k] = std::current_exception();
+        }
+      });
+    }
+    try {
+      match(0);
+    } catch (...) {
+      errors[0] = std::current_exception();
+    }
+    for (std::thread& w : workers) w.join();
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+  }
+  if (times) {
+    for (const stereo::StageTimes& t : pair_times) {
+      times->census_ms += t.census_ms;
+      times->match_ms += t.match_ms;
     }
   }
   return disparities;

@@ -13,6 +13,7 @@
 // altitude, and the waypoint: no ground truth and no simulator types.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -44,7 +45,14 @@ struct SaaParams {
   // half-height plus the ground-drop margin, with room for tracking error.
   double min_altitude_m = 1.0;
   predict::PredictiveParams predict;  // the predictive mode's stages (its min_altitude_m is the one above)
+  // Pairs matched at once, each thread with its own matcher. 1: all in the calling
+  // thread, as a batch of one process per core wants; up to one per pair cuts a single
+  // run's stereo latency. The disparities are the same for any count.
+  int threads = 1;
 };
+
+// Makes one stereo matcher: the Pipeline makes one per stereo thread.
+using MatcherFactory = std::function<std::unique_ptr<stereo::StereoMatcher>()>;
 
 struct StereoImages {
   cv::Mat1b left, right;  // rectified gray pair, one rig
@@ -86,12 +94,12 @@ struct Decision {
 
 class Pipeline {
  public:
-  // Throws std::invalid_argument for bad parameters (from the stages). matcher: the
-  // stereo stage; null for the census matcher of params.stereo.
-  Pipeline(std::vector<geometry::StereoRig> rigs, const SaaParams& params,
-           std::unique_ptr<stereo::StereoMatcher> matcher = nullptr);
+  // Throws std::invalid_argument for bad parameters (from the stages; threads < 1).
+  // make_matcher: the stereo stage; null for the census matcher of params.stereo.
+  Pipeline(std::vector<geometry::StereoRig> rigs, const SaaParams& params, const MatcherFactory& make_matcher = nullptr);
 
-  // Step 1's stereo: one disparity image per pair (kInvalidDisparity where none).
+  // Step 1's stereo: one disparity image per pair (kInvalidDisparity where none), the
+  // pairs spread over params.threads threads; times sums the stages over the pairs.
   std::vector<cv::Mat1f> Match(const std::vector<StereoImages>& pairs, StageTimes* times);
   // The whole frame: Match, then Decide.
   Decision Process(const FrameInput& in);
@@ -113,7 +121,7 @@ class Pipeline {
  private:
   std::vector<geometry::StereoRig> rigs_;
   SaaParams params_;
-  std::unique_ptr<stereo::StereoMatcher> matcher_;
+  std::vector<std::unique_ptr<stereo::StereoMatcher>> matchers_;  // one per stereo thread
   tracking::TemporalFilter temporal_;
   std::optional<predict::PredictiveSaa> predictive_;  // predictive mode only
   Eigen::Isometry3d previous_X_WG_ = Eigen::Isometry3d::Identity();  // G of frame n-1

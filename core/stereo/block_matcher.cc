@@ -12,7 +12,6 @@
 #include "core/stereo/block_matcher.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -132,31 +131,6 @@ void FillRow(float* row, int x0, int x1, int max_gap, float max_step) {
   }
 }
 
-// The mean |I(x+1) - I(x-1)| that sensor noise alone gives, estimated from the image
-// itself: on a flat patch with white noise of sigma, the difference is N(0, 2 sigma^2),
-// whose |.| has mean 0.7979 sqrt(2) sigma and, over its lower half, 0.3248 sqrt(2)
-// sigma. The lower half of all the image's differences is dominated by the flattest
-// pixels (texture and edges sit in the upper half), so the noise-only mean is the
-// lower-half mean times 0.7979 / 0.3248. A noise-free rendering gives 0.
-double NoiseGradient(const cv::Mat& left) {
-  std::array<int64_t, 256> hist{};
-  int64_t n = 0;
-  for (int y = 0; y < left.rows; ++y) {
-    const uint8_t* row = left.ptr<uint8_t>(y);
-    for (int x = 1; x + 1 < left.cols; ++x) ++hist[std::abs(row[x + 1] - row[x - 1])];
-    n += std::max(left.cols - 2, 0);
-  }
-  if (n < 2) return 0;
-  int64_t left_to_take = n / 2, sum = 0;
-  for (int v = 0; v < 256 && left_to_take > 0; ++v) {
-    const int64_t k = std::min(hist[v], left_to_take);
-    sum += k * v;
-    left_to_take -= k;
-  }
-  const double lower_half_mean = static_cast<double>(sum) / static_cast<double>(n / 2);
-  return lower_half_mean * (0.7979 / 0.3248);
-}
-
 }  // namespace
 
 CensusMatcher::CensusMatcher(const MatcherParams& params) : params_(params) {
@@ -174,8 +148,6 @@ CensusMatcher::CensusMatcher(const MatcherParams& params) : params_(params) {
     throw std::invalid_argument("MatcherParams.lr_max_diff_px must be >= 0");
   if (!(p.texture_min_grad >= 0))
     throw std::invalid_argument("MatcherParams.texture_min_grad must be >= 0");
-  if (!(p.texture_noise_gain >= 0))
-    throw std::invalid_argument("MatcherParams.texture_noise_gain must be >= 0");
   if (!(p.uniqueness_ratio >= 0))
     throw std::invalid_argument("MatcherParams.uniqueness_ratio must be >= 0");
   if (p.fill_max_gap_px < 0)
@@ -318,14 +290,8 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
     for (int x = 1; x + 1 < W; ++x) texture_cols_[x] += sign * std::abs(row[x + 1] - row[x - 1]);
   };
   // An integer sum s satisfies s >= t exactly when s >= ceil(t).
-  // The threshold: texture_min_grad, raised to texture_noise_gain times the noise
-  // floor of this image when that is higher.
-  double min_grad = p.texture_min_grad;
-  if (p.texture_check && p.texture_noise_gain > 0) {
-    min_grad = std::max(min_grad, p.texture_noise_gain * NoiseGradient(left));
-  }
-  last_texture_min_grad_ = p.texture_check ? min_grad : 0.0;
-  job.texture_min_sum = static_cast<int32_t>(std::min(std::ceil(min_grad * n_h * n_h), 2e9));
+  job.texture_min_sum =
+      static_cast<int32_t>(std::min(std::ceil(p.texture_min_grad * n_h * n_h), 2e9));
 
   const int y_first = m;
   const int y_last = H - 1 - m;

@@ -45,23 +45,20 @@ struct MatcherParams {
   double texture_min_grad = 2.0;   // min mean |I(x+1) - I(x-1)| over the n_h window [grey
                                    // levels]: a flat surface has 0. Measured on the tree frames,
                                    // 0.5 raises density 59 % -> 65 % (bad1 0.68 % -> 0.62 %) but
-                                   // lets sensor noise match, and noisy_tree then fails unless
-                                   // texture_noise_gain keeps the threshold above the noise
-  double texture_noise_gain = 0;   // also require texture_noise_gain times the mean gradient
-                                   // this image's sensor noise alone gives (estimated per frame
-                                   // from its flattest half; 0 on a clean rendering), so a low
-                                   // texture_min_grad does not let noise match; 0 = off
+                                   // lets 3-level sensor noise match, and noisy_tree then fails
   bool uniqueness_check = true;    // reject ambiguous minima (repetitive texture)
   double uniqueness_ratio = 0.10;  // valid only if second-best > (1 + ratio) * best, the
                                    // best's neighbours d+-1 excluded; on the benchmark scene
                                    // 10% cuts bad1 from 1.6% to 1.0% for 0.8% of density
   SubpixelFit subpixel = SubpixelFit::kParabola;  // the spec's sub-pixel step
-  // Density options; their defaults keep the output above unchanged.
+  // Density options. The border estimate is on: on the rendered tree frames it takes
+  // density from 59.4 % to 70.0 % and bad1 from 0.72 % to 0.62 % (with 2-level sensor
+  // noise, 62.1 % -> 73.5 %, 1.45 % -> 1.34 %); the other two are off.
   bool uniqueness_basin = false;      // rival = least cost outside the winner's basin (the lanes
                                       // around it over which the cost curve keeps rising) instead
                                       // of outside d +- 1: a broad minimum on weak texture is not
                                       // its own rival, a second minimum still is
-  bool border_reduced_range = false;  // also estimate the left border m <= x < m + D - 1 over
+  bool border_reduced_range = true;   // also estimate the left border m <= x < m + D - 1 over
                                       // the disparities its windows allow (d <= x - m),
                                       // rejecting winners at that limit (the cost may fall
                                       // beyond it); else the border is invalid
@@ -100,9 +97,6 @@ class CensusMatcher : public StereoMatcher {
   cv::Mat AggregatedCostsOfRow(const cv::Mat& left, const cv::Mat& right, int y);
 
   StageTimes last_times() const override { return times_; }
-  // The texture threshold the last Compute used (texture_min_grad or the noise floor
-  // above it) [grey levels]; 0 with the texture check off.
-  double last_texture_min_grad() const { return last_texture_min_grad_; }
   const MatcherParams& params() const { return params_; }
   // "avx512", "avx2" or "scalar": the kernels Compute runs.
   std::string_view kernel_name() const;
@@ -117,7 +111,6 @@ class CensusMatcher : public StereoMatcher {
   MatcherParams params_;
   SimdPath path_ = SimdPath::kScalar;  // kernels in use, never kAuto
   StageTimes times_;
-  double last_texture_min_grad_ = 0;  // [grey levels]
   CensusImage census_left_;
   CensusImage census_right_;
   std::vector<uint16_t> cost_ring_;  // [n_h][W][D] raw Hamming costs of the last n_h rows

@@ -14,7 +14,7 @@
 //
 // Before the timings the program prints, per frame, how many matchable pixels
 // each post-processing check rejects, and how many of those the raw winner had
-// right; then the scores of the dense option set (DenseParams) beside today's.
+// right; then the scores of today's defaults beside the former sparse ones (SparseParams).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -60,16 +60,11 @@ const std::vector<saa::bench::StereoFrame>& NoisyFrames() {
   return frames;
 }
 
-// The dense option set: today's defaults, plus the left border over its reduced
-// disparity range and a texture threshold of 0.5 (measured on these frames: the
-// texture check at 2.0 rejects 11 % of the matchable pixels, 98 % of them right),
-// raised to 1.5 times the image's noise floor (without it, 0.5 lets the noisy_tree
-// scenario's sensor noise match: gain 1.0 fails it 8 runs in 8, 1.5 passes 8 in 8).
-saa::stereo::MatcherParams DenseParams() {
+// The former defaults, for comparison: the left border m <= x < m + D - 1 invalid
+// instead of estimated over its reduced disparity range.
+saa::stereo::MatcherParams SparseParams() {
   saa::stereo::MatcherParams p;
-  p.border_reduced_range = true;
-  p.texture_min_grad = 0.5;
-  p.texture_noise_gain = 1.5;
+  p.border_reduced_range = false;
   return p;
 }
 
@@ -216,25 +211,25 @@ BENCHMARK_CAPTURE(CensusBm, avx512, SimdPath::kAvx512)->Name("stereo/census_bm_a
 BENCHMARK_CAPTURE(CensusBm, avx2, SimdPath::kAvx2)->Name("stereo/census_bm_avx2")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(CensusBm, scalar, SimdPath::kScalar)->Name("stereo/census_bm_scalar")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(CensusBm, auto, SimdPath::kAuto) -> Name("stereo/census_bm") -> Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(CensusBm, dense, SimdPath::kAuto, DenseParams())
-    ->Name("stereo/census_bm_dense")
+BENCHMARK_CAPTURE(CensusBm, sparse, SimdPath::kAuto, SparseParams())
+    ->Name("stereo/census_bm_sparse")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(OpenCvBm)->Name("stereo/opencv_bm")->Unit(benchmark::kMillisecond);
 BENCHMARK(OpenCvSgbm)->Name("stereo/opencv_sgbm")->Unit(benchmark::kMillisecond);
 
-// The per-frame accuracy table: ours (today's defaults and the dense option
-// set), StereoBM and StereoSGBM side by side, then the means over the frames.
+// The per-frame accuracy table: ours (today's defaults and the former sparse
+// ones), StereoBM and StereoSGBM side by side, then the means over the frames.
 void PrintScoreTable(const std::vector<saa::bench::StereoFrame>& frames, const char* title) {
   cv::setNumThreads(1);
-  saa::stereo::CensusMatcher ours, dense(DenseParams());
+  saa::stereo::CensusMatcher ours, sparse(SparseParams());
   auto bm = MakeBm();
   auto sgbm = MakeSgbm();
-  std::printf("%s\n%-10s | %26s | %26s | %26s | %26s\n", title, "frame", "census bad1/bad2/dens/epe", "census dense",
+  std::printf("%s\n%-10s | %26s | %26s | %26s | %26s\n", title, "frame", "census bad1/bad2/dens/epe", "census sparse (former)",
               "StereoBM", "StereoSGBM");
   std::vector<cv::Mat1f> all[4];
   for (const auto& f : frames) {
     std::printf("%-10s", f.name.c_str());
-    const cv::Mat1f d[4] = {ours.Compute(f.left, f.right), dense.Compute(f.left, f.right), Bm(*bm, f), Bm(*sgbm, f)};
+    const cv::Mat1f d[4] = {ours.Compute(f.left, f.right), sparse.Compute(f.left, f.right), Bm(*bm, f), Bm(*sgbm, f)};
     for (int i = 0; i < 4; ++i) {
       all[i].push_back(d[i]);
       const auto s = saa::stereo::ScoreDisparity(d[i], f.gt, {0, kNumDisparities});

@@ -38,11 +38,12 @@ TEST_P(RenderedPath, EqualsScalarPathBitForBit) {
   ASSERT_EQ(Frames().size(), 9u);
   for (const bool dense : {false, true}) {
     MatcherParams p;
-    if (dense) {
-      p.border_reduced_range = true;
+    if (dense) {  // every density option on, and a low texture threshold
       p.texture_min_grad = 0.5;
       p.uniqueness_basin = true;
       p.fill_max_gap_px = 4;
+    } else {
+      p.border_reduced_range = false;  // the former default: the border invalid
     }
     p.simd = SimdPath::kScalar;
     CensusMatcher scalar(p);

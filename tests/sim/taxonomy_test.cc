@@ -113,7 +113,10 @@ TEST(VisiblePixels, RaysCountWhatTheRenderedDepthShows) {
   EXPECT_NEAR(range.z_min_m, c.f_px * 0.15 / 63, 1e-12);
   EXPECT_EQ(range.z_max_m, 20);
   const PixelRegion region = MatcherRegion(c, params.stereo);
-  EXPECT_EQ(region.x0, 4 + 5 + 63);  // margin 9/2 + 11/2, then D - 1
+  EXPECT_EQ(region.x0, 4 + 5);  // margin 9/2 + 11/2: the border is estimated (border_reduced_range)
+  stereo::MatcherParams full = params.stereo;
+  full.border_reduced_range = false;
+  EXPECT_EQ(MatcherRegion(c, full).x0, 4 + 5 + 63);  // else from D - 1 on
   EXPECT_EQ(region.y1, 240 - 1 - 9);
 
   Renderer renderer(m.get());

@@ -5,6 +5,7 @@
 // rig's pose put them, and avoid setpoints respect the altitude floor.
 #include "core/saa/pipeline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -142,6 +143,45 @@ TEST(PipelineDecide, AvoidSetpointsStayAboveTheAltitudeFloor) {
   const Decision free = decide_at(0.6);
   ASSERT_EQ(free.avoid.kind, avoid::AvoidKind::kAvoid);
   EXPECT_LT(free.setpoint_W.z(), 1.0);
+}
+
+// saa.threads: each thread matches its pairs with its own matcher, so any count gives
+// the same disparities bit for bit as one thread; a count below 1 is an error.
+TEST(PipelineMatch, ThreadsGiveTheSameDisparitiesAsOne) {
+  const std::vector<geometry::StereoRig> rigs = ThreeRigs();
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> grey(0, 255);
+  std::vector<StereoImages> pairs(3);
+  for (StereoImages& p : pairs) {
+    p.left.create(240, 320);
+    for (auto& v : p.left) v = static_cast<uint8_t>(grey(rng));
+    p.right = cv::Mat1b(240, 320);
+    // The left image shifted by 7 px, so every pair has matches.
+    for (int y = 0; y < 240; ++y)
+      for (int x = 0; x < 320; ++x) p.right(y, x) = p.left(y, std::min(x + 7, 319));
+  }
+  SaaParams one;
+  Pipeline single(rigs, one);
+  StageTimes t1;
+  const std::vector<cv::Mat1f> want = single.Match(pairs, &t1);
+  EXPECT_GT(cv::countNonZero(want[0] >= 0), 10000);
+  for (int threads : {2, 3, 8}) {
+    SaaParams p;
+    p.threads = threads;
+    Pipeline multi(rigs, p);
+    for (int frame = 0; frame < 2; ++frame) {  // reused matchers too
+      StageTimes t;
+      const std::vector<cv::Mat1f> got = multi.Match(pairs, &t);
+      ASSERT_EQ(got.size(), want.size());
+      for (size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(cv::norm(got[i], want[i], cv::NORM_INF), 0.0) << threads << " threads, pair " << i;
+      }
+      EXPECT_GT(t.match_ms, 0.0);  // summed over the pairs
+    }
+  }
+  SaaParams bad;
+  bad.threads = 0;
+  EXPECT_THROW(Pipeline(rigs, bad), std::invalid_argument);
 }
 
 }  // namespace

@@ -155,6 +155,7 @@ TEST(CensusMatcher, BordersAreInvalidNeverZero) {
   const StereoPair pair = RandomDotPair(200, 60, 5, 9);
   MatcherParams p;
   p.subpixel = SubpixelFit::kNone;  // an exact integer match: exactly 5 inside
+  p.border_reduced_range = false;   // the whole range's border (BorderReducedRange... below)
   CensusMatcher matcher(p);
   const cv::Mat1f disp = matcher.Compute(pair.left, pair.right);
   const int m = Margin(matcher.params());
@@ -261,49 +262,6 @@ TEST(CensusMatcher, TexturelessRegionIsInvalid) {
   };
   EXPECT_EQ(valid_in_flat(true), 0);
   EXPECT_GT(valid_in_flat(false), 1000);  // of 68 x 68: the check is what rejects them
-}
-
-// The noise floor (texture_noise_gain): on a flat grey scene with white noise of
-// sigma = 2 the threshold becomes the noise-only mean |I(x+1) - I(x-1)|, 2 / sqrt(pi)
-// sigma = 2.26; at gain 1.5 no pure-noise window passes, while a low texture_min_grad
-// alone lets noise match. A noise-free image that is flat over at least half its
-// pixels (as rendered scenes are: sky, untextured walls) keeps texture_min_grad; one
-// textured everywhere is taken for noise, the estimator's known limit.
-TEST(CensusMatcher, NoiseFloorKeepsSensorNoiseFromMatching) {
-  SceneParams s;
-  s.seed = 21;
-  s.noise_sigma = 2.0;
-  const StereoPair noise = RenderScene(s, {Layer{12.0, -100000, -100000, 100000, 100000, /*textured=*/false}});
-  auto run = [&](const StereoPair& pair, double gain, double* threshold) {
-    MatcherParams p;
-    p.texture_min_grad = 0.5;
-    p.texture_noise_gain = gain;
-    CensusMatcher matcher(p);
-    const cv::Mat1f disp = matcher.Compute(pair.left, pair.right);
-    *threshold = matcher.last_texture_min_grad();
-    return cv::countNonZero(disp >= 0);
-  };
-  double t = 0;
-  EXPECT_GT(run(noise, 0.0, &t), 100);  // without the floor, noise matches (428 px here)
-  EXPECT_EQ(t, 0.5);
-  run(noise, 1.0, &t);
-  // Rounding the noisy image to integers and the discrete lower half move the
-  // estimate by a few per cent; 10 % is above that and far below a wrong model.
-  EXPECT_NEAR(t, 2.0 * 2.0 / std::sqrt(M_PI), 0.1 * 2.26);
-  EXPECT_EQ(run(noise, 1.5, &t), 0);
-
-  SceneParams clean;
-  clean.seed = 21;
-  // Textured left third (x < 107) in front of a flat background.
-  const StereoPair part = RenderScene(
-      clean, {Layer{8.0, -100000, -100000, 100000, 100000, /*textured=*/false}, Layer{12.0, -100000, -100000, 107, 100000}});
-  const int dense = run(part, 0.0, &t);
-  EXPECT_GT(dense, 5000);
-  EXPECT_EQ(run(part, 1.5, &t), dense);  // noise-free and half flat: the floor is 0
-  EXPECT_EQ(t, 0.5);
-  const StereoPair textured = RenderScene(clean, {Layer{12.0}});
-  run(textured, 1.5, &t);
-  EXPECT_GT(t, 10.0);  // textured everywhere: the lower half is texture, not noise
 }
 
 // A texture repeating every 8 px along x gives equal costs at d and d +- 8: the
@@ -426,6 +384,7 @@ TEST_P(MatcherPath, EqualsScalarPathBitForBitOnSyntheticScenes) {
         MatcherParams p;
         p.subpixel = fit;
         p.lr_max_diff_px = lr_max;
+        p.border_reduced_range = false;  // the former default: the border invalid
         p.simd = SimdPath::kScalar;
         CensusMatcher scalar(p);
         p.simd = GetParam();
@@ -490,6 +449,7 @@ TEST(CensusMatcher, BorderReducedRangeFindsShiftsThatFit) {
   const StereoPair pair = RandomDotPair(320, 120, d, 77);
   MatcherParams p;
   p.subpixel = SubpixelFit::kNone;
+  p.border_reduced_range = false;
   const cv::Mat1f plain = CensusMatcher(p).Compute(pair.left, pair.right);
   p.border_reduced_range = true;
   const cv::Mat1f border = CensusMatcher(p).Compute(pair.left, pair.right);
@@ -607,8 +567,6 @@ TEST(CensusMatcher, RejectsBadInput) {
     edit(p);
     return p;
   };
-  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.texture_noise_gain = -1; })),
-               std::invalid_argument);
   EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.census_window = 8; })),
                std::invalid_argument);
   EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.census_window = 11; })),
