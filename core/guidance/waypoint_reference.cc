@@ -54,8 +54,8 @@ Eigen::Matrix<double, 5, 1> SampleLeg(const LegProfile& leg, double t) {
   // At and after the end, at rest: every derivative 0. The profile's snap jumps at its
   // phase boundaries (the acceleration is 1 - cos), so evaluating the last phase at its
   // end would hold a snap of A w^2 / 2 for ever; the flatness feed-forward turns that
-  // into a constant angular acceleration of about snap / g, which on a short leg
-  // (w = 2 pi / Ta, Ta tens of ms) saturates the rotors and flips the vehicle.
+  // into a constant angular acceleration of about snap / g (w = 2 pi / Ta: a 4 mm leg
+  // at the acceleration limit alone, Ta = 63 ms, flipped the vehicle so).
   if (t >= leg.duration) {
     out(0) = leg.length;
     return out;

@@ -20,6 +20,7 @@ Pipeline::Pipeline(std::vector<geometry::StereoRig> rigs, const SaaParams& param
   for (int i = 0; i < n; ++i) {
     matchers_.push_back(make_matcher ? make_matcher() : std::make_unique<stereo::CensusMatcher>(params_.stereo));
   }
+  thread_times_.resize(matchers_.size());
   (void)grid::MakeGridLayout(params_.grid);  // validates
   if (params_.mode == SaaMode::kPredictive) {
     predict::PredictiveParams p = params_.predict;
@@ -41,13 +42,14 @@ std::vector<cv::Mat1f> Pipeline::Match(const std::vector<StereoImages>& pairs, S
                                 std::to_string(rigs_.size()) + " rigs");
   }
   std::vector<cv::Mat1f> disparities(pairs.size());
-  std::vector<stereo::StageTimes> pair_times(pairs.size());
-  // Thread k matches pairs k, k + n, ... with its own matcher.
+  // Thread k matches pairs k, k + n, ... with its own matcher, summing its stage times.
   const size_t n = matchers_.size();
   auto match = [&](size_t k) {
+    thread_times_[k] = {};
     for (size_t i = k; i < pairs.size(); i += n) {
       matchers_[k]->Compute(pairs[i].left, pairs[i].right, disparities[i]);
-      pair_times[i] = matchers_[k]->last_times();
+      thread_times_[k].census_ms += matchers_[k]->last_times().census_ms;
+      thread_times_[k].match_ms += matchers_[k]->last_times().match_ms;
     }
   };
   if (n == 1) {
@@ -75,7 +77,7 @@ std::vector<cv::Mat1f> Pipeline::Match(const std::vector<StereoImages>& pairs, S
     }
   }
   if (times) {
-    for (const stereo::StageTimes& t : pair_times) {
+    for (const stereo::StageTimes& t : thread_times_) {
       times->census_ms += t.census_ms;
       times->match_ms += t.match_ms;
     }

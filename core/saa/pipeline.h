@@ -122,6 +122,7 @@ class Pipeline {
   std::vector<geometry::StereoRig> rigs_;
   SaaParams params_;
   std::vector<std::unique_ptr<stereo::StereoMatcher>> matchers_;  // one per stereo thread
+  std::vector<stereo::StageTimes> thread_times_;  // each thread's stage times in the last Match
   tracking::TemporalFilter temporal_;
   std::optional<predict::PredictiveSaa> predictive_;  // predictive mode only
   Eigen::Isometry3d previous_X_WG_ = Eigen::Isometry3d::Identity();  // G of frame n-1

@@ -180,10 +180,11 @@ TEST(ClosedLoopTest, TracksCircleAfterTransient) {
 }
 
 TEST(ClosedLoopTest, ShortLegEndsInAStillHover) {
-  // A leg of a few millimetres, as a resume next to the waypoint plans: its profile is
-  // tens of ms long, with a peak snap near 1e4 m/s^4. The vehicle must come to rest at
-  // the waypoint, level; a reference that holds the last phase's snap after the leg
-  // asks for a constant ~1e3 rad/s^2 of angular acceleration and flips the M100.
+  // A leg of a few millimetres or centimetres, as a resume next to the waypoint plans.
+  // Planned at the acceleration limit alone its phases last tens of ms (4 mm: a snap
+  // near 1e4 m/s^4; 5 cm: a 17 deg tilt), and a reference that holds the last phase's
+  // snap after the leg asks for a constant ~1e3 rad/s^2 and flips the M100. The
+  // vehicle must come to rest at the waypoint, level.
   for (const double L : {0.004, 0.05}) {
     const guidance::WaypointReference leg(Eigen::Vector3d(0, 0, 2), 0,
                                           {{Eigen::Vector3d(L, 0, 2), 0}}, guidance::ReferenceLimits{});
@@ -193,10 +194,10 @@ TEST(ClosedLoopTest, ShortLegEndsInAStillHover) {
     Log log;
     const SimState end = Simulate(
         M100(), x, 3.0, [&](double t) { return leg.Sample(t); }, &log);
-    // The leg's own kick tilts the vehicle by well under a degree (0.3 deg at 4 mm):
-    // 5 deg is far above it and far below a flip.
+    // With 0.5 s phases a 5 cm leg asks for at most 0.4 m/s^2 (2.3 deg of tilt): 5 deg
+    // is above what the leg asks and far below a flip.
     EXPECT_LT(log.max_tilt_rad, 5 * M_PI / 180) << L;
-    // 3 s after a leg of at most 0.13 s, settled as in the step test (e^-9 of a mm).
+    // 2 s after the 1 s leg, settled as in the step test.
     EXPECT_LT((end.p - Eigen::Vector3d(L, 0, 2)).norm(), 1e-5) << L;
   }
 }

@@ -36,7 +36,7 @@ TEST(LegProfileTest, RespectsSpeedAndAccelerationLimits) {
 TEST(LegProfileTest, AtRestFromTheEndOn) {
   // The 1 - cos acceleration has a snap of A w^2 / 2 at its phase ends; after the leg
   // the reference must hold still, or the flatness feed-forward keeps turning the
-  // vehicle (a 4 mm leg, as a resume next to the waypoint gives, has w near 100 rad/s).
+  // vehicle (a 4 mm leg, as a resume next to the waypoint gives, is among these).
   for (const double L : {0.004, 0.5, 30.0}) {
     const LegProfile leg = PlanLeg(L, 2.0, 2.0);
     for (const double t : {leg.duration, leg.duration + 1e-3, leg.duration + 100}) {
