@@ -20,9 +20,15 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(SAA_SANITIZE)
   # -O1 after the build type's -O3: with the sanitizers, -O3 takes minutes per
   # Eigen-heavy file; -O1 compiles several times faster and still runs the suite.
-  add_compile_options(-O1 -fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
-                      -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+  # UBSan's null, alignment and object-size checks are left out: AddressSanitizer
+  # reports a null dereference and an out-of-bounds access itself, and x86 loads
+  # unaligned data. Those three instrument every member call, so Eigen's one-line
+  # accessors stay calls: with them the sanitized build took a third longer and its
+  # flights spent half their time in Eigen.
+  set(SAA_SANITIZERS -fsanitize=address,undefined,float-cast-overflow
+                     -fno-sanitize=null,alignment,object-size)
+  add_compile_options(-O1 ${SAA_SANITIZERS} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(${SAA_SANITIZERS})
 endif()
 
 find_package(mujoco REQUIRED)                 # Debian libmujoco-dev ships this config

@@ -4,10 +4,24 @@
 # Benchmarks are tests/bench/X_bench.cc, built to build/bench/.
 include(GoogleTest)
 file(GLOB_RECURSE SAA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+# The long closed-loop flights (whole scenarios with cameras) are labelled, so the
+# sanitized stage of scripts/test can leave them out; there they are not even built
+# unless SAA_SANITIZE_CLOSED_LOOP (scripts/test sets it when they are to run).
+set(SAA_CLOSED_LOOP_TESTS sim_saa_closed_loop_test sim_saa_predictive_test sim_closed_loop_test
+                          sim_explore_test)
+option(SAA_SANITIZE_CLOSED_LOOP "With SAA_SANITIZE: also build the closed_loop test programs" OFF)
+# Tests whose own code is the work (brute-force oracles over many cases): with the
+# sanitizers they stay at -O1 like the libraries; at -O0 the mixer's vertex
+# enumeration alone ran 200 s.
+set(SAA_ORACLE_TESTS core_control_mixer_n_test core_predict_evasion_test
+                     core_mapping_voxel_filter_test)
 foreach(src IN LISTS SAA_TESTS)
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
   string(REGEX REPLACE "\\.cc$" "" name ${rel})
   string(REPLACE "/" "_" name ${name})
+  if(SAA_SANITIZE AND NOT SAA_SANITIZE_CLOSED_LOOP AND name IN_LIST SAA_CLOSED_LOOP_TESTS)
+    continue()
+  endif()
   add_executable(${name} ${src})
   if(rel MATCHES "^core/([a-z_]+)/")
     set(lib saa_core_${CMAKE_MATCH_1})
@@ -17,7 +31,7 @@ foreach(src IN LISTS SAA_TESTS)
     set(lib saa_simlib)
   endif()
   target_link_libraries(${name} PRIVATE ${lib} opencv_calib3d opencv_imgcodecs GTest::gtest_main)
-  if(SAA_SANITIZE)
+  if(SAA_SANITIZE AND NOT name IN_LIST SAA_ORACLE_TESTS)
     # The tests' own code is thin (the work is in the libraries, still -O1): with the
     # sanitizers, -O0 compiles it in about half the time, which keeps the sanitized stage
     # of scripts/test inside CI's budget.
@@ -26,10 +40,8 @@ foreach(src IN LISTS SAA_TESTS)
   target_compile_definitions(${name} PRIVATE SAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              SAA_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-  # The long closed-loop flights (whole scenarios with cameras) are labelled, so the
-  # sanitized stage of scripts/test can leave them out.
   set(labels unit)
-  if(name MATCHES "^sim_(saa_closed_loop|saa_predictive|closed_loop|explore)_test$")
+  if(name IN_LIST SAA_CLOSED_LOOP_TESTS)
     set(labels closed_loop)
   endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
