@@ -130,20 +130,22 @@ PerceptionFrame Perception::Process(mjData* d, const control::BodyState& s, cons
   in.waypoint_W = waypoint_W;
   in.altitude_m = std::isfinite(ground_z_) ? p_WB.z() - ground_z_ : kNoGroundAltitude_m;
   StageTimes times;
-  std::vector<cv::Mat1f> disp = pipeline_.Match(pairs, &times);
+  // The pipeline's own images, which its next Match (the scorer's shadow pass
+  // included) overwrites: what outlives this frame is cloned.
+  std::vector<cv::Mat1f>& disp = pipeline_.Match(pairs, &times);
   if (with_truth) {
     f.truth.scored = true;
     f.truth.R_WB = R_WB;
     f.truth.p_WB = p_WB;
     f.truth.altitude_m = in.altitude_m;
     // Blobs are painted in place: score the stereo on what the matcher made.
-    for (const auto& di : disp) f.truth.disparities.push_back(nz.blobs_per_frame > 0 ? di.clone() : di);
+    for (const auto& di : disp) f.truth.disparities.push_back(di.clone());
   }
   for (auto& di : disp) f.blobs += AddDisparityBlobs(di, nz, rng_);
   f.decision = pipeline_.Decide(disp, in, times);
   if (keep_images) {
     for (const auto& p : pairs) f.lefts.push_back(p.left);
-    f.disparities = disp;
+    for (const auto& di : disp) f.disparities.push_back(di.clone());
   }
   return f;
 }

@@ -36,12 +36,13 @@ Eigen::Isometry3d Pipeline::GridFrame(const Eigen::Matrix3d& R_WB, const Eigen::
   return X_WG;
 }
 
-std::vector<cv::Mat1f> Pipeline::Match(const std::vector<StereoImages>& pairs, StageTimes* times) {
+std::vector<cv::Mat1f>& Pipeline::Match(const std::vector<StereoImages>& pairs, StageTimes* times) {
   if (pairs.size() != rigs_.size()) {
     throw std::invalid_argument("Pipeline: " + std::to_string(pairs.size()) + " image pairs for " +
                                 std::to_string(rigs_.size()) + " rigs");
   }
-  std::vector<cv::Mat1f> disparities(pairs.size());
+  std::vector<cv::Mat1f>& disparities = disparities_;
+  disparities.resize(pairs.size());  // each keeps its storage: Compute reuses a right-sized image
   // Thread k matches pairs k, k + n, ... with its own matcher, summing its stage times.
   const size_t n = matchers_.size();
   auto match = [&](size_t k) {
@@ -85,10 +86,11 @@ std::vector<cv::Mat1f> Pipeline::Match(const std::vector<StereoImages>& pairs, S
   return disparities;
 }
 
-std::vector<Eigen::Vector3d> Pipeline::PointsInGrid(const std::vector<cv::Mat1f>& disparities,
-                                                    const Eigen::Matrix3d& R_WB) const {
+const std::vector<Eigen::Vector3d>& Pipeline::PointsInGrid(const std::vector<cv::Mat1f>& disparities,
+                                                           const Eigen::Matrix3d& R_WB) {
   const Eigen::Matrix3d R_GB = GridFrame(R_WB, Eigen::Vector3d::Zero()).linear().transpose() * R_WB;
-  std::vector<Eigen::Vector3d> pts;
+  std::vector<Eigen::Vector3d>& pts = points_;
+  pts.clear();  // keeps the capacity
   for (size_t i = 0; i < rigs_.size(); ++i) {
     // p_G = R_GB (p_BC + R_BC p_C): the rig's left camera pose in B, rotated into G.
     Eigen::Isometry3d X_GC = rigs_[i].X_BL;
@@ -102,7 +104,7 @@ std::vector<Eigen::Vector3d> Pipeline::PointsInGrid(const std::vector<cv::Mat1f>
 
 Decision Pipeline::Process(const FrameInput& in) {
   StageTimes times;
-  const std::vector<cv::Mat1f> disparities = Match(in.pairs, &times);
+  const std::vector<cv::Mat1f>& disparities = Match(in.pairs, &times);
   return Decide(disparities, in, times);
 }
 
@@ -111,7 +113,7 @@ Decision Pipeline::Decide(const std::vector<cv::Mat1f>& disparities, const Frame
   out.X_WG = GridFrame(in.R_WB, in.p_WB);
 
   Stopwatch clock;
-  const std::vector<Eigen::Vector3d> points = PointsInGrid(disparities, in.R_WB);
+  const std::vector<Eigen::Vector3d>& points = PointsInGrid(disparities, in.R_WB);
   out.num_points = static_cast<int>(points.size());
   // Step 2: the OG of this frame and its connected-component filter.
   const double points_ms = clock.Lap();

@@ -100,7 +100,9 @@ class Pipeline {
 
   // Step 1's stereo: one disparity image per pair (kInvalidDisparity where none), the
   // pairs spread over params.threads threads; times sums the stages over the pairs.
-  std::vector<cv::Mat1f> Match(const std::vector<StereoImages>& pairs, StageTimes* times);
+  // The images are the pipeline's own, reused from frame to frame: the next Match
+  // overwrites them. Callers may edit them in place; clone what is to be kept.
+  std::vector<cv::Mat1f>& Match(const std::vector<StereoImages>& pairs, StageTimes* times);
   // The whole frame: Match, then Decide.
   Decision Process(const FrameInput& in);
   // Everything after stereo, for given disparities (noise may have been added).
@@ -110,9 +112,10 @@ class Pipeline {
 
   // The grid frame G of a pose: at B, gravity-aligned, turning with B's yaw.
   static Eigen::Isometry3d GridFrame(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& p_WB);
-  // Valid pixels of all pairs as points in the G of (R_WB, p_WB), beyond-range dropped.
-  std::vector<Eigen::Vector3d> PointsInGrid(const std::vector<cv::Mat1f>& disparities,
-                                            const Eigen::Matrix3d& R_WB) const;
+  // Valid pixels of all pairs as points in the G of (R_WB, p_WB), beyond-range dropped,
+  // in the pipeline's own buffer (its capacity reused): the next call overwrites it.
+  const std::vector<Eigen::Vector3d>& PointsInGrid(const std::vector<cv::Mat1f>& disparities,
+                                                   const Eigen::Matrix3d& R_WB);
 
   const std::vector<geometry::StereoRig>& rigs() const { return rigs_; }
   const SaaParams& params() const { return params_; }
@@ -123,6 +126,10 @@ class Pipeline {
   SaaParams params_;
   std::vector<std::unique_ptr<stereo::StereoMatcher>> matchers_;  // one per stereo thread
   std::vector<stereo::StageTimes> thread_times_;  // each thread's stage times in the last Match
+  // Per-frame buffers, sized by the first frame and reused: the disparity images and
+  // the point cloud are the largest allocations of a frame (3 x 300 KB, a few MB).
+  std::vector<cv::Mat1f> disparities_;   // Match's output, one per pair
+  std::vector<Eigen::Vector3d> points_;  // PointsInGrid's output, in G [m]
   tracking::TemporalFilter temporal_;
   std::optional<predict::PredictiveSaa> predictive_;  // predictive mode only
   Eigen::Isometry3d previous_X_WG_ = Eigen::Isometry3d::Identity();  // G of frame n-1

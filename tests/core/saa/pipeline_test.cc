@@ -71,7 +71,7 @@ TEST(PipelineGridFrame, TurnsWithYawOnlyAndSitsAtTheBody) {
 
 TEST(PipelinePointsInGrid, EachPairsPointLandsWhereItsRigAndAttitudePutIt) {
   const std::vector<geometry::StereoRig> rigs = ThreeRigs();
-  const Pipeline pipe(rigs, SaaParams{});
+  Pipeline pipe(rigs, SaaParams{});
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI), tilt(-0.5, 0.5);
   for (size_t which = 0; which < rigs.size(); ++which) {
@@ -94,7 +94,7 @@ TEST(PipelinePointsInGrid, EachPairsPointLandsWhereItsRigAndAttitudePutIt) {
 
 TEST(PipelinePointsInGrid, ALevelDroneSeesFrontLeftAndRightAlongGsAxes) {
   const std::vector<geometry::StereoRig> rigs = ThreeRigs();
-  const Pipeline pipe(rigs, SaaParams{});
+  Pipeline pipe(rigs, SaaParams{});
   const Eigen::Vector3d expected_dir[] = {{1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
   for (size_t which = 0; which < rigs.size(); ++which) {
     // Any yaw: G turns with it, so the directions in G do not change.
@@ -110,7 +110,7 @@ TEST(PipelinePointsInGrid, ALevelDroneSeesFrontLeftAndRightAlongGsAxes) {
 TEST(PipelinePointsInGrid, PointsBeyondTheOuterRangeAreDropped) {
   const std::vector<geometry::StereoRig> rigs = ThreeRigs();
   SaaParams params;
-  const Pipeline pipe(rigs, params);
+  Pipeline pipe(rigs, params);
   EXPECT_EQ(pipe.PointsInGrid(OnePixel(rigs, 0, params.grid.outer_range_m - 1), Eigen::Matrix3d::Identity()).size(), 1u);
   EXPECT_EQ(pipe.PointsInGrid(OnePixel(rigs, 0, params.grid.outer_range_m + 1), Eigen::Matrix3d::Identity()).size(), 0u);
 }
