@@ -37,6 +37,7 @@ constexpr Bound kBandwidth{0.01, 1000, "[rad/s] of the evasive reference"};
 constexpr Bound kAltitude{0, 1e4, "[m] up to 10 km"};
 constexpr Bound kGrey{0, 255, "[grey levels] of an 8-bit image"};
 constexpr Bound kRatio{0, 10, "a ratio of matching costs"};
+constexpr Bound kUnitRatio{0, 1, "least over mean matching cost; 1 passes every cost curve"};
 constexpr Bound kCellM{1e-2, 100, "[m] cell side from 1 cm to 100 m"};
 constexpr Bound kExtentM{1e-2, 1e3, "[m] up to 1 km"};
 constexpr Bound kRangeM{1e-2, 1e4, "[m] stereo depth beyond 10 km is meaningless"};
@@ -164,6 +165,8 @@ void LoadSaa(YamlMap m, double max_tilt_deg, SaaConfig* c) {
   p.stereo.uniqueness_check = st.GetBool("uniqueness_check", p.stereo.uniqueness_check);
   p.stereo.uniqueness_ratio = st.GetInRange("uniqueness_ratio", p.stereo.uniqueness_ratio, kRatio);
   p.stereo.uniqueness_basin = st.GetBool("uniqueness_basin", p.stereo.uniqueness_basin);
+  p.stereo.mean_cost_check = st.GetBool("mean_cost_check", p.stereo.mean_cost_check);
+  p.stereo.mean_cost_ratio = st.GetInRange("mean_cost_ratio", p.stereo.mean_cost_ratio, kUnitRatio);
   p.stereo.border_reduced_range = st.GetBool("border_reduced_range", p.stereo.border_reduced_range);
   p.stereo.fill_max_gap_px = WholeNumber(st, "fill_max_gap_px", p.stereo.fill_max_gap_px, 0, 64);
   p.stereo.fill_max_step_px = st.GetNonNegative("fill_max_step_px", p.stereo.fill_max_step_px);

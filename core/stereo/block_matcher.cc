@@ -23,6 +23,7 @@
 namespace saa::stereo {
 namespace {
 
+using internal::MeanCostOk;
 using internal::RowJob;
 
 // The shared post-processing below is integer code (and FinishPixel's float
@@ -76,6 +77,19 @@ void BasinUniqueness(const RowJob& job) {
   }
 }
 
+// The mean-cost test (MatcherParams::mean_cost_check) of columns [x_out, x_end], from
+// the stored row costs; shared by every kernel path. Every lane is feasible there, so
+// this is MeanCostOk with n = D, without its mask.
+SAA_SHARED_CLONES void MeanCostRow(const RowJob& job) {
+  const int D = job.num_disparities;
+  for (int x = job.x_out; x <= job.x_end; ++x) {
+    const uint16_t* a = job.row_costs + static_cast<size_t>(x) * D;
+    uint32_t sum = 0;
+    for (int j = 0; j < D; ++j) sum += a[j];
+    job.mean_ok[x] = static_cast<double>(job.best_cost[x]) * D <= job.mean_cost_ratio * sum;
+  }
+}
+
 // MatcherParams::border_reduced_range: winners of columns [m, x_out) over their
 // feasible lanes (d <= x - m), from the stored row costs, then the usual checks
 // (FinishPixel); a winner at the limit d = x - m is rejected. Shared by every
@@ -112,6 +126,7 @@ SAA_SHARED_CLONES void BorderRow(const RowJob& job, bool basin) {
           1 + (jbest + 1 < D && a[jbest + 1] <= thr) + (jbest >= 1 && a[jbest - 1] <= thr);
       job.unique_ok[x] = under == inside;
     }
+    if (job.mean_cost) job.mean_ok[x] = MeanCostOk(a, D, best, job.mean_cost_ratio);
     job.out[x] = jbest == j_first ? kInvalidDisparity : FinishPixel(job, x);
   }
 }
@@ -150,6 +165,8 @@ CensusMatcher::CensusMatcher(const MatcherParams& params) : params_(params) {
     throw std::invalid_argument("MatcherParams.texture_min_grad must be >= 0");
   if (!(p.uniqueness_ratio >= 0))
     throw std::invalid_argument("MatcherParams.uniqueness_ratio must be >= 0");
+  if (!(p.mean_cost_ratio >= 0))
+    throw std::invalid_argument("MatcherParams.mean_cost_ratio must be >= 0");
   if (p.fill_max_gap_px < 0)
     throw std::invalid_argument("MatcherParams.fill_max_gap_px must be >= 0");
   if (!(p.fill_max_step_px >= 0))
@@ -223,6 +240,7 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
   cost_minus_.resize(W);
   cost_plus_.resize(W);
   unique_ok_.resize(W);
+  mean_ok_.resize(W);
   right_d_.assign(W, -1);
 
   RowJob job;
@@ -260,6 +278,9 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
   job.cost_plus = cost_plus_.data();
   job.unique_ok = unique_ok_.data();
   job.right_d = right_d_.data();
+  job.mean_cost = p.mean_cost_check;
+  job.mean_cost_ratio = p.mean_cost_ratio;
+  job.mean_ok = mean_ok_.data();
   auto add_row = internal::AddCostRowScalar;
   auto winners = internal::WinnersScalar;
   auto finish = internal::FinishRowScalar;
@@ -319,6 +340,7 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
       for (int x = 0; x < W; ++x) texture_prefix_[x + 1] = texture_prefix_[x] + texture_cols_[x];
     }
     if (p.uniqueness_check && p.uniqueness_basin) BasinUniqueness(job);
+    if (p.mean_cost_check) MeanCostRow(job);
     job.out = disparity->ptr<float>(y);
     finish(job);
     if (p.border_reduced_range) BorderRow(job, p.uniqueness_basin);

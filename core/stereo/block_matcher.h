@@ -42,18 +42,27 @@ struct MatcherParams {
   bool lr_check = true;            // reject where left and right winners disagree (occlusions)
   int lr_max_diff_px = 1;          // |d_L(x) - d_R(x - d_L)| allowed, integer winners [px]
   bool texture_check = true;       // reject windows too flat to match
-  double texture_min_grad = 2.0;   // min mean |I(x+1) - I(x-1)| over the n_h window [grey
-                                   // levels]: a flat surface has 0. Measured on the tree frames,
-                                   // 0.5 raises density 59 % -> 65 % (bad1 0.68 % -> 0.62 %) but
-                                   // lets 3-level sensor noise match, and noisy_tree then fails
+  double texture_min_grad = 0.5;   // min mean |I(x+1) - I(x-1)| over the n_h window [grey
+                                   // levels]: a flat surface has 0. On the rendered tree frames
+                                   // 0.5 gives 78.2 % density (70.0 % at 2.0 without the mean-cost
+                                   // test); the sensor noise it lets match, that test rejects
   bool uniqueness_check = true;    // reject ambiguous minima (repetitive texture)
   double uniqueness_ratio = 0.10;  // valid only if second-best > (1 + ratio) * best, the
                                    // best's neighbours d+-1 excluded; on the benchmark scene
                                    // 10% cuts bad1 from 1.6% to 1.0% for 0.8% of density
+  // Confidence of the cost curve: valid only if best <= mean_cost_ratio x the mean cost over
+  // the searched disparities. Sensor noise on flat or clipped areas (the black sky) wins
+  // near the curve's random level (about 0.8 of its mean), a real match far below it. With
+  // 2-level noise on the rendered tree frames and texture_min_grad 0.5, 0.65 cuts the valid
+  // estimates in the sky from 1880 to 370 per frame (740 with 2.0 and no test); noisy_tree
+  // passes 8 repeats in 8 at 0.65 and 0.7 and fails 8 in 8 at 0.75.
+  bool mean_cost_check = true;
+  double mean_cost_ratio = 0.65;  // [0, 1]: 1 passes every curve
   SubpixelFit subpixel = SubpixelFit::kParabola;  // the spec's sub-pixel step
-  // Density options. The border estimate is on: on the rendered tree frames it takes
+  // Density options. The border estimate is on: on the rendered tree frames it took
   // density from 59.4 % to 70.0 % and bad1 from 0.72 % to 0.62 % (with 2-level sensor
-  // noise, 62.1 % -> 73.5 %, 1.45 % -> 1.34 %); the other two are off.
+  // noise, 62.1 % -> 73.5 %, 1.45 % -> 1.34 %); the other two are off (with today's texture and
+  // mean-cost tests each adds at most 0.1 % there).
   bool uniqueness_basin = false;      // rival = least cost outside the winner's basin (the lanes
                                       // around it over which the cost curve keeps rising) instead
                                       // of outside d +- 1: a broad minimum on weak texture is not
@@ -130,6 +139,7 @@ class CensusMatcher : public StereoMatcher {
   std::vector<uint16_t> cost_minus_;  // cost at best - 1 (kInfeasibleCost if none)
   std::vector<uint16_t> cost_plus_;   // cost at best + 1 (kInfeasibleCost if none)
   std::vector<uint8_t> unique_ok_;    // passed the uniqueness test
+  std::vector<uint8_t> mean_ok_;      // passed the mean-cost test
   std::vector<int16_t> right_d_;      // winning disparity of right pixel x (-1 if none)
 };
 

@@ -293,6 +293,11 @@ SAA_AVX2 void FinishRowAvx2(const RowJob& job) {
           _mm_loadl_epi64(reinterpret_cast<const __m128i*>(job.unique_ok + x)));
       ok = _mm256_andnot_si256(_mm256_cmpeq_epi32(u, zero), ok);
     }
+    if (job.mean_cost) {
+      const __m256i u = _mm256_cvtepu8_epi32(
+          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(job.mean_ok + x)));
+      ok = _mm256_andnot_si256(_mm256_cmpeq_epi32(u, zero), ok);
+    }
     if (job.lr_check) {
       // right_d[x - d] as 32 bits at 2-byte steps, sign-extended from the low half.
       const __m256i at = _mm256_sub_epi32(_mm256_add_epi32(_mm256_set1_epi32(x), iota), d);

@@ -248,6 +248,10 @@ SAA_AVX512 void FinishRowAvx512(const RowJob& job) {
       ok &= _mm512_test_epi32_mask(
           _mm512_maskz_cvtepu8_epi32(kAll, _mm_maskz_loadu_epi8(lanes, job.unique_ok + x)),
           _mm512_set1_epi32(0xFF));
+    if (job.mean_cost)
+      ok &= _mm512_test_epi32_mask(
+          _mm512_maskz_cvtepu8_epi32(kAll, _mm_maskz_loadu_epi8(lanes, job.mean_ok + x)),
+          _mm512_set1_epi32(0xFF));
     if (job.lr_check) {
       // right_d[x - d], read as 32 bits at 2-byte steps and sign-extended.
       const __m512i at =

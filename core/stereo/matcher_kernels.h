@@ -45,6 +45,9 @@ struct RowJob {
   uint16_t* cost_plus = nullptr;
   uint8_t* unique_ok = nullptr;  // second-best (|d - best| > 1) > unique_factor * best
   int16_t* right_d = nullptr;
+  bool mean_cost = false;       // run the mean-cost test
+  double mean_cost_ratio = 1;   // valid only if best <= ratio x mean cost of the curve
+  uint8_t* mean_ok = nullptr;   // passed it
   // Post-processing of the row (FinishRow*).
   bool texture = false;                     // run the texture check
   const int32_t* texture_prefix = nullptr;  // [W + 1] prefix sums of the texture column sums
@@ -75,6 +78,7 @@ inline float FinishPixel(const RowJob& job, int x) {
   if (job.texture)
     ok &= job.texture_prefix[x + r + 1] - job.texture_prefix[x - r] >= job.texture_min_sum;
   if (job.unique) ok &= job.unique_ok[x] != 0;
+  if (job.mean_cost) ok &= job.mean_ok[x] != 0;
   if (job.lr_check) {
     const int dr = job.right_d[x - d];
     ok &= dr >= 0 && (d - dr <= job.lr_max_diff && dr - d <= job.lr_max_diff);
@@ -91,6 +95,18 @@ inline float FinishPixel(const RowJob& job, int x) {
   // No fit at the ends of the range (d = 0 or D - 1): a neighbour is missing.
   if (cm == kInfeasibleCost || cp == kInfeasibleCost) offset = 0;
   return ok ? static_cast<float>(d) + offset : kInvalidDisparity;
+}
+
+// The mean-cost test of a cost curve a[0, D) whose least cost is best: best <= ratio x the
+// mean over the feasible lanes (those below kInfeasibleCost), as best x n <= ratio x sum.
+inline bool MeanCostOk(const uint16_t* a, int D, uint16_t best, double ratio) {
+  uint32_t sum = 0, n = 0;
+  for (int j = 0; j < D; ++j) {
+    const bool feasible = a[j] != kInfeasibleCost;
+    sum += feasible ? a[j] : 0u;
+    n += feasible;
+  }
+  return static_cast<double>(best) * n <= ratio * sum;
 }
 
 // Raw Hamming costs of census row yy for columns [x_begin - r, x_end + r], added to

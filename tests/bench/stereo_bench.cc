@@ -14,7 +14,7 @@
 //
 // Before the timings the program prints, per frame, how many matchable pixels
 // each post-processing check rejects, and how many of those the raw winner had
-// right; then the scores of today's defaults beside the former sparse ones (SparseParams).
+// right; then the scores of today's defaults beside the former ones (FormerParams).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -60,11 +60,11 @@ const std::vector<saa::bench::StereoFrame>& NoisyFrames() {
   return frames;
 }
 
-// The former defaults, for comparison: the left border m <= x < m + D - 1 invalid
-// instead of estimated over its reduced disparity range.
-saa::stereo::MatcherParams SparseParams() {
+// The former defaults, for comparison: texture threshold 2.0 and no mean-cost test.
+saa::stereo::MatcherParams FormerParams() {
   saa::stereo::MatcherParams p;
-  p.border_reduced_range = false;
+  p.texture_min_grad = 2.0;
+  p.mean_cost_check = false;
   return p;
 }
 
@@ -211,25 +211,25 @@ BENCHMARK_CAPTURE(CensusBm, avx512, SimdPath::kAvx512)->Name("stereo/census_bm_a
 BENCHMARK_CAPTURE(CensusBm, avx2, SimdPath::kAvx2)->Name("stereo/census_bm_avx2")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(CensusBm, scalar, SimdPath::kScalar)->Name("stereo/census_bm_scalar")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(CensusBm, auto, SimdPath::kAuto) -> Name("stereo/census_bm") -> Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(CensusBm, sparse, SimdPath::kAuto, SparseParams())
-    ->Name("stereo/census_bm_sparse")
+BENCHMARK_CAPTURE(CensusBm, former, SimdPath::kAuto, FormerParams())
+    ->Name("stereo/census_bm_former")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(OpenCvBm)->Name("stereo/opencv_bm")->Unit(benchmark::kMillisecond);
 BENCHMARK(OpenCvSgbm)->Name("stereo/opencv_sgbm")->Unit(benchmark::kMillisecond);
 
-// The per-frame accuracy table: ours (today's defaults and the former sparse
-// ones), StereoBM and StereoSGBM side by side, then the means over the frames.
+// The per-frame accuracy table: ours (today's defaults and the former ones: texture
+// 2.0, no mean-cost test), StereoBM and StereoSGBM side by side, then the means.
 void PrintScoreTable(const std::vector<saa::bench::StereoFrame>& frames, const char* title) {
   cv::setNumThreads(1);
-  saa::stereo::CensusMatcher ours, sparse(SparseParams());
+  saa::stereo::CensusMatcher ours, former(FormerParams());
   auto bm = MakeBm();
   auto sgbm = MakeSgbm();
-  std::printf("%s\n%-10s | %26s | %26s | %26s | %26s\n", title, "frame", "census bad1/bad2/dens/epe", "census sparse (former)",
+  std::printf("%s\n%-10s | %26s | %26s | %26s | %26s\n", title, "frame", "census bad1/bad2/dens/epe", "census former defaults",
               "StereoBM", "StereoSGBM");
   std::vector<cv::Mat1f> all[4];
   for (const auto& f : frames) {
     std::printf("%-10s", f.name.c_str());
-    const cv::Mat1f d[4] = {ours.Compute(f.left, f.right), sparse.Compute(f.left, f.right), Bm(*bm, f), Bm(*sgbm, f)};
+    const cv::Mat1f d[4] = {ours.Compute(f.left, f.right), former.Compute(f.left, f.right), Bm(*bm, f), Bm(*sgbm, f)};
     for (int i = 0; i < 4; ++i) {
       all[i].push_back(d[i]);
       const auto s = saa::stereo::ScoreDisparity(d[i], f.gt, {0, kNumDisparities});
@@ -254,20 +254,24 @@ void PrintScoreTable(const std::vector<saa::bench::StereoFrame>& frames, const c
 void PrintRejectionTable() {
   cv::setNumThreads(1);
   using saa::stereo::MatcherParams;
+  constexpr int kChecks = 4;
   MatcherParams raw_p;
-  raw_p.lr_check = raw_p.texture_check = raw_p.uniqueness_check = false;
+  raw_p.lr_check = raw_p.texture_check = raw_p.uniqueness_check = raw_p.mean_cost_check = false;
   auto with = [](MatcherParams p, int check, bool on) {
-    (check == 0 ? p.lr_check : check == 1 ? p.texture_check : p.uniqueness_check) = on;
+    (check == 0   ? p.lr_check
+     : check == 1 ? p.texture_check
+     : check == 2 ? p.uniqueness_check
+                  : p.mean_cost_check) = on;
     return p;
   };
-  const char* names[3] = {"left-right", "texture", "uniqueness"};
-  long matchable = 0, raw_valid = 0, raw_good = 0, rejected[3] = {}, rejected_good[3] = {}, only[3] = {},
-       only_good[3] = {};
+  const char* names[kChecks] = {"left-right", "texture", "uniqueness", "mean cost"};
+  long matchable = 0, raw_valid = 0, raw_good = 0, rejected[kChecks] = {}, rejected_good[kChecks] = {},
+       only[kChecks] = {}, only_good[kChecks] = {};
   saa::stereo::CensusMatcher raw(raw_p), full;
   for (const auto& f : Frames()) {
     const cv::Mat1f r = raw.Compute(f.left, f.right), a = full.Compute(f.left, f.right);
-    cv::Mat1f alone[3], others[3];
-    for (int c = 0; c < 3; ++c) {
+    cv::Mat1f alone[kChecks], others[kChecks];
+    for (int c = 0; c < kChecks; ++c) {
       alone[c] = saa::stereo::CensusMatcher(with(raw_p, c, true)).Compute(f.left, f.right);
       others[c] = saa::stereo::CensusMatcher(with(MatcherParams{}, c, false)).Compute(f.left, f.right);
     }
@@ -280,7 +284,7 @@ void PrintRejectionTable() {
         ++raw_valid;
         const bool good = std::abs(r(y, x) - gt) <= 1;
         raw_good += good;
-        for (int c = 0; c < 3; ++c) {
+        for (int c = 0; c < kChecks; ++c) {
           const bool rej = !saa::stereo::IsValidDisparity(alone[c](y, x));
           rejected[c] += rej;
           rejected_good[c] += rej && good;
@@ -298,7 +302,7 @@ void PrintRejectionTable() {
       matchable, pct(raw_valid, matchable), pct(raw_good, raw_valid));
   std::printf("%-11s | %18s | %18s | %24s\n", "check", "rejects (% of M)", "of those good (%)",
               "only it, others on (% M)");
-  for (int c = 0; c < 3; ++c)
+  for (int c = 0; c < kChecks; ++c)
     std::printf("%-11s | %17.1f%% | %17.1f%% | %14.1f%% (%.0f%% good)\n", names[c], pct(rejected[c], matchable),
                 pct(rejected_good[c], rejected[c]), pct(only[c], matchable), pct(only_good[c], only[c]));
   std::printf("\n");

@@ -127,6 +127,11 @@ TEST_F(BadInput, PredictiveKeyOutOfBoundsNamesItsKeyAndWhy) {
                  {"saa.predict.horizon_s", "[0.1, 10]", "constant-velocity paths"});
 }
 
+TEST_F(BadInput, StereoMeanCostRatioOutOfBoundsNamesItsKeyAndWhy) {
+  ExpectRejected("run " + Scenario(Valid()) + " --set saa.stereo.mean_cost_ratio=1.5",
+                 {"saa.stereo.mean_cost_ratio", "[0, 1]", "least over mean matching cost"});
+}
+
 TEST_F(BadInput, SetWithBadPath) {
   ExpectRejected("run " + Scenario(Valid()) + " --set 'mission..speed=3'", {"--set", "bad key path"});
 }

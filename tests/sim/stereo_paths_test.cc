@@ -1,7 +1,7 @@
 // The census matcher's kernel paths on rendered frames (the tree-approach world
 // through the M100's three pairs, tests/bench/tree_frames.h): every path the CPU
-// runs gives the scalar path's disparities bit for bit, with today's defaults and
-// with the density options. And the `saa.stereo.simd` key and SAA_SIMD: a bad
+// runs gives the scalar path's disparities bit for bit, with today's defaults, the
+// former ones and the density options. And the `saa.stereo.simd` key and SAA_SIMD: a bad
 // name, or a path the CPU lacks, is bad input (exit 2, one line).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -36,14 +36,17 @@ class RenderedPath : public ::testing::TestWithParam<SimdPath> {
 
 TEST_P(RenderedPath, EqualsScalarPathBitForBit) {
   ASSERT_EQ(Frames().size(), 9u);
-  for (const bool dense : {false, true}) {
+  for (const std::string variant : {"defaults", "former", "dense"}) {
     MatcherParams p;
-    if (dense) {  // every density option on, and a low texture threshold
-      p.texture_min_grad = 0.5;
+    if (variant == "dense") {  // every density option on, lower texture, looser mean-cost test
+      p.texture_min_grad = 0.25;
+      p.mean_cost_ratio = 0.8;
       p.uniqueness_basin = true;
       p.fill_max_gap_px = 4;
-    } else {
-      p.border_reduced_range = false;  // the former default: the border invalid
+    } else if (variant == "former") {  // the border invalid, texture 2.0, no mean-cost test
+      p.border_reduced_range = false;
+      p.texture_min_grad = 2.0;
+      p.mean_cost_check = false;
     }
     p.simd = SimdPath::kScalar;
     CensusMatcher scalar(p);
@@ -55,7 +58,7 @@ TEST_P(RenderedPath, EqualsScalarPathBitForBit) {
       int differ = 0;
       for (int y = 0; y < a.rows; ++y)
         differ += std::memcmp(a.ptr<float>(y), b.ptr<float>(y), a.cols * sizeof(float)) != 0;
-      EXPECT_EQ(differ, 0) << f.name << (dense ? " dense" : "") << ": rows differing";
+      EXPECT_EQ(differ, 0) << f.name << " " << variant << ": rows differing";
       EXPECT_GT(cv::countNonZero(a >= 0), a.total() / 4) << f.name;  // not vacuous
     }
   }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <bitset>
 #include <cmath>
 #include <cstring>
@@ -225,6 +226,7 @@ TEST(CensusMatcher, OccludedStripFailsLeftRightCheck) {
     MatcherParams p;
     p.lr_check = lr;
     p.uniqueness_check = false;  // it rejects many occluded pixels too; isolate the LR check
+    p.mean_cost_check = false;   // likewise (an occluded pixel's best cost is near the mean)
     CensusMatcher matcher(p);
     const cv::Mat1f disp = matcher.Compute(pair.left, pair.right);
     int valid = 0, total = 0;
@@ -284,6 +286,49 @@ TEST(CensusMatcher, RepetitiveTextureFailsUniqueness) {
   };
   EXPECT_EQ(valid_share(true), 0.0);
   EXPECT_GT(valid_share(false), 0.9);
+}
+
+// Sensor noise on a black area (as the rendered sky) clips at 0: mostly-zero windows
+// whose random cost curves, small and uneven, pass the uniqueness and left-right
+// checks now and then, at random disparities. Their best cost sits near the curve's
+// mean, so the mean-cost test rejects them; the textured plane keeps its estimates.
+TEST(CensusMatcher, MeanCostRejectsNoiseOnClippedBlack) {
+  SceneParams s;
+  s.seed = 15;
+  StereoPair pair = RenderScene(s, {Layer{12.0}});
+  const cv::Rect black(100, 40, 200, 160);  // at infinity: the same columns in both images
+  pair.left(black).setTo(0);
+  pair.right(black).setTo(0);
+  std::mt19937 rng(16);
+  std::normal_distribution<double> noise(0.0, 2.0);
+  for (cv::Mat1b* img : {&pair.left, &pair.right})
+    for (auto& v : *img) v = cv::saturate_cast<uint8_t>(v + noise(rng));
+  auto counts = [&](bool mean_cost) {
+    MatcherParams p;
+    p.texture_min_grad = 0.5;  // clipped noise passes it (mean gradient about 1 grey level)
+    p.mean_cost_check = mean_cost;
+    const cv::Mat1f disp = CensusMatcher(p).Compute(pair.left, pair.right);
+    // Windows (9 px census and 5 px aggregation half-widths) inside the black area;
+    // the textured band left of it, clear of the black by the same.
+    int in_black = 0, textured = 0, textured_right = 0, total = 0;
+    for (int y = black.y + 9; y < black.y + black.height - 9; ++y)
+      for (int x = black.x + 9; x < black.x + black.width - 9; ++x)
+        in_black += IsValidDisparity(disp(y, x));
+    for (int y = 20; y < 220; ++y)
+      for (int x = Margin(p) + p.num_disparities - 1; x < black.x - 9; ++x, ++total) {
+        textured += IsValidDisparity(disp(y, x));
+        textured_right += std::abs(disp(y, x) - 12.0f) <= 0.5f;
+      }
+    return std::array<double, 3>{static_cast<double>(in_black), static_cast<double>(textured) / total,
+                                 static_cast<double>(textured_right) / total};
+  };
+  const auto off = counts(false);
+  const auto on = counts(true);
+  // Measured: 1018 noise matches without the test, 16 with it; the plane stays 100 % valid.
+  EXPECT_GT(off[0], 100) << "without the test noise must match here, else this proves nothing";
+  EXPECT_LT(on[0], off[0] / 10) << "noise matches: " << off[0] << " without the test";
+  EXPECT_GT(on[1], 0.95);
+  EXPECT_GT(on[2], 0.95);
 }
 
 void ExpectIdentical(const cv::Mat1f& a, const cv::Mat1f& b, const std::string& what) {
@@ -347,11 +392,12 @@ TEST_P(MatcherPath, EqualsScalarPathBitForBitOnRandomImages) {
         EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << what << " row " << y;
       }
       // Each post-processing step off on its own takes other code paths.
-      for (int off = 0; off < 3; ++off) {
+      for (int off = 0; off < 4; ++off) {
         MatcherParams q = p;
         q.lr_check = off != 0;
         q.uniqueness_check = off != 1;
         q.texture_check = off != 2;
+        q.mean_cost_check = off != 3;
         q.simd = SimdPath::kScalar;
         CensusMatcher s2(q);
         q.simd = GetParam();
@@ -399,7 +445,8 @@ TEST_P(MatcherPath, EqualsScalarPathBitForBitOnSyntheticScenes) {
         p.border_reduced_range = true;
         p.uniqueness_basin = lr_max != 1;
         p.fill_max_gap_px = 6;
-        p.texture_min_grad = 0.5;
+        p.texture_min_grad = 0.25;
+        p.mean_cost_ratio = lr_max == 0 ? 0.8 : 0.65;  // more pixels near its limit
         p.simd = SimdPath::kScalar;
         CensusMatcher scalar_dense(p);
         p.simd = GetParam();
@@ -582,6 +629,8 @@ TEST(CensusMatcher, RejectsBadInput) {
   EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.uniqueness_ratio = -0.1; })),
                std::invalid_argument);
   EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.texture_min_grad = -1; })),
+               std::invalid_argument);
+  EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.mean_cost_ratio = -0.1; })),
                std::invalid_argument);
   EXPECT_THROW(CensusMatcher(bad([](MatcherParams& p) { p.fill_max_gap_px = -1; })),
                std::invalid_argument);
