@@ -128,7 +128,7 @@ EvasionResult ChooseEvasion(const EvasionInput& in, const EvasionParams& p) {
                                       ? Eigen::Vector3d(*in.current_setpoint_W - in.p_d_W)
                                       : Eigen::Vector3d::Zero();
   const auto cost_of = [&](const Eigen::Vector3d& v, bool is_current) {
-    double c = (v - in.waypoint_W).norm();
+    double c = in.cost_to_go ? in.cost_to_go(v) : (v - in.waypoint_W).norm();
     const Eigen::Vector3d off = v - in.p_d_W;
     if (!is_current && off.dot(cur_off) < 0) c += p.side_penalty_m;
     if (in.covered && off.squaredNorm() > 0 && !in.covered(off.normalized()))

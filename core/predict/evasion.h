@@ -14,7 +14,8 @@
 //    piecewise-linear interpolation of both paths.
 //  - Feasible if clearance >= s, or, with a threat already inside the bubble, if the path
 //    never goes deeper than now and leaves the bubble within the horizon. Cost |V - W_n| (eq. 7's
-//    objective) + lambda_side if V is on the other side of the current manoeuvre (its offset from
+//    objective; with static cells near, the cost-to-go around them instead, cost_to_go.h)
+//    + lambda_side if V is on the other side of the current manoeuvre (its offset from
 //    V_n points away from the current one) + lambda_blind if V's direction is outside every pair's
 //    coverage.
 //  - Hysteresis: the current setpoint is kept while it is feasible and no candidate beats
@@ -89,6 +90,9 @@ struct EvasionInput {
   bool same_threats = false;
   // True when a pair covers unit direction u_W (nullptr: everything covered).
   std::function<bool(const Eigen::Vector3d& u_W)> covered;
+  // A candidate's distance to go to the waypoint [m] (nullptr: |V - W_n|, eq. 7's; with
+  // static cells near, CostToGo::At, the way around them).
+  std::function<double(const Eigen::Vector3d& v_W)> cost_to_go;
 };
 
 enum class EvasionKind { kEvade, kBrake };
