@@ -119,6 +119,7 @@ void LoadPredict(YamlMap& saa, double max_tilt_deg, SaaConfig* c) {
   r.max_speed_mps = m.GetInRange("max_speed_mps", r.max_speed_mps, kSpeed);
   r.brake_fraction = m.GetInRange("brake_fraction", r.brake_fraction, kFraction);
   p.governor.uncovered_margin_m = m.GetInRange("uncovered_margin_m", p.governor.uncovered_margin_m, kMarginM);
+  p.go_around = m.GetBool("go_around", p.go_around);
   m.Finish();
   // One bubble, horizon, latency, frame period and tilt for every stage.
   const double frame_s = 1.0 / c->perception_hz;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace saa::predict {
@@ -174,6 +175,17 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   ei.covered = [&](const Eigen::Vector3d& u_W) {
     return coverage_.CoversDirection_B(in.R_WB.transpose() * u_W);
   };
+  // The way around the static cells, on a lattice over the ROI (their only place).
+  std::optional<CostToGo> to_go;
+  if (params_.go_around && !static_cells.empty()) {
+    CostToGoParams cp;
+    cp.cell_m = ep.lattice_spacing_m;
+    cp.half_extent_m = layout.roi_half_m;
+    cp.clearance_m = ep.bubble_radius_m + ep.static_cell_pad_m;
+    cp.floor_z_W = ep.floor_z_W;
+    to_go.emplace(in.p_WB, in.waypoint_W, static_cells, cp);
+    ei.cost_to_go = [&](const Eigen::Vector3d& v_W) { return to_go->At(v_W); };
+  }
   d.evasion = ChooseEvasion(ei, ep);
   d.kind =
       d.evasion.kind == EvasionKind::kBrake ? avoid::AvoidKind::kBrake : avoid::AvoidKind::kAvoid;

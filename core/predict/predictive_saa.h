@@ -23,6 +23,7 @@
 #include "core/avoid/avoid.h"
 #include "core/geometry/camera.h"
 #include "core/grid/occupancy_grid.h"
+#include "core/predict/cost_to_go.h"
 #include "core/predict/coverage.h"
 #include "core/predict/evasion.h"
 #include "core/predict/evasive_reference.h"
@@ -53,6 +54,11 @@ struct PredictiveParams {
   // and would accelerate again. Settled: reference speed and distance to the setpoint below these.
   double settle_speed_mps = 0.2;   // about the hover noise of the vehicle
   double settle_distance_m = 0.2;  // under half a cell
+  // Rank evasive setpoints by their way around the static cells to the waypoint
+  // (cost_to_go.h) instead of the straight line: with a trunk between the drone and the
+  // waypoint the straight line's best setpoint is the trunk's bubble, where the drone
+  // stops instead of going around. false: eq. 7's |V - W_n| throughout.
+  bool go_around = true;
 };
 
 struct PredictiveInput {

@@ -127,6 +127,11 @@ TEST_F(BadInput, PredictiveKeyOutOfBoundsNamesItsKeyAndWhy) {
                  {"saa.predict.horizon_s", "[0.1, 10]", "constant-velocity paths"});
 }
 
+TEST_F(BadInput, PredictiveGoAroundMustBeABoolean) {
+  ExpectRejected("run " + Scenario(Valid() + "saa: {mode: predictive, predict: {go_around: sometimes}}\n"),
+                 {"'saa.predict.go_around'", "expected true or false"});
+}
+
 TEST_F(BadInput, SetWithBadPath) {
   ExpectRejected("run " + Scenario(Valid()) + " --set 'mission..speed=3'", {"--set", "bad key path"});
 }

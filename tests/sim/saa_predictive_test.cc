@@ -121,10 +121,9 @@ TEST(PredictiveSaa, DodgesTheThrownBoxWithAFlyableReference) {
   ExpectFlyable(f);
 }
 
-// The tree is kept out of the bubble, but the waypoint behind it is not reached: eq. 7's
-// objective (the candidate nearest the waypoint) is least right in front of the trunk,
-// and every candidate within reach of a drone stopped there leaves the straight line on
-// to the waypoint blocked by the trunk and the canopy, so the drone waits in front of it.
+// The tree is kept out of the bubble. The 8 s variant ends while the drone is on its way
+// round the trunk and the canopy (the evasion ranks setpoints by the way around them,
+// core/predict/cost_to_go.h); the suite's 20 s flights judge the waypoint.
 TEST(PredictiveSaa, KeepsTheTreeOutOfTheBubble) {
   const Flight f = Fly("tree_approach.yaml", {"duration_s=8"});
   const nlohmann::json& m = f.result.metrics;

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -223,6 +224,88 @@ TEST(PredictiveSaaTest, TrunkAheadAtFourMetresPerSecondIsAvoidedAtTheSpeedAwareR
   // And the drone stays out of the paper's bubble around the trunk's surface, up to the
   // frame-to-frame creep of the governed approach (0.1 m).
   EXPECT_GT(min_range, 1.5 - 0.1);
+}
+
+// A trunk dead ahead of a drone cruising at 1.5 m/s to a waypoint beyond it (the suite's
+// tree_approach): the drone continues governed, flies the evasive reference exactly when
+// evading, and its velocity follows the governed cruise with a 0.3 s lag otherwise.
+// Returns the time it passes 1 m beyond the trunk (-1: never within 40 s) and the closest
+// approach of its centre to the trunk's surface.
+struct PassResult {
+  double pass_time_s = -1;
+  double min_range_m = 1e9;
+};
+PassResult FlyPastTrunk(bool go_around) {
+  const grid::GridLayout L = grid::MakeGridLayout(grid::GridParams{});
+  // The scenario loader's settings for 10 Hz frames and 50 ms latency: one braking
+  // deceleration (the evasive reference's) for the bubble and the governor.
+  PredictiveParams params;
+  params.go_around = go_around;
+  params.threat.latency_s = params.governor.latency_s = 0.05 + 0.04;
+  params.threat.frame_period_s = params.governor.frame_period_s = 0.1;
+  params.threat.brake_fraction =
+      params.evasion.reference.brake_fraction * params.evasion.reference.accel_fraction;
+  params.governor.brake_accel_mps2 = BrakeAcceleration(params.threat);
+  PredictiveSaa saa(M100Rigs(), params);
+  // A 0.4 m trunk from the ground to 3 m under a 2.2 m wide canopy up to 5 m: the drone at
+  // 2 m cannot pass under it (1 m to the canopy, less than the bubble).
+  const Eigen::Vector3d trunk(6, 0, 1.5), trunk_half(0.2, 0.2, 1.5), goal(12, 0, 2);
+  const Eigen::Vector3d canopy(6, 0, 4), canopy_half(1.1, 1.1, 1.0);
+  const double dt = 0.1, cruise = 1.5;  // 10 Hz frames, as the suite
+  Eigen::Vector3d p(0, 0, 2), v = Eigen::Vector3d::Zero();
+  PassResult res;
+  for (int n = 0; n < 400 && res.pass_time_s < 0; ++n) {
+    PredictiveInput in;
+    in.t_s = n * dt;
+    in.layout = &L;
+    in.X_WG = GridPose(0, p);
+    in.p_WB = p;
+    in.v_WB_W = v;
+    in.waypoint_W = goal;
+    in.altitude_m = p.z();
+    std::vector<int> cells = BoxCells(L, trunk - p, trunk_half);
+    for (int c : BoxCells(L, canopy - p, canopy_half)) cells.push_back(c);
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    in.probable_cells = cells;
+    const PredictiveDecision d = saa.Step(in);
+    if (getenv("DBG")) {
+      std::printf("pass frame %d p %s v %s kind %d sp %s feas %d threats %zu\n", n, Fmt(p).c_str(),
+                  Fmt(v).c_str(), static_cast<int>(d.kind), Fmt(d.setpoint_W).c_str(),
+                  d.evasion.feasible, d.threats.size());
+    }
+    const Eigen::Vector3d to_goal = goal - p;
+    const Eigen::Vector3d want = to_goal.norm() > 1e-9 ? Eigen::Vector3d(to_goal.normalized() * cruise)
+                                                       : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d v_cmd = GovernVelocity(want, d.d_free, saa.params().governor);
+    for (int k = 1; k <= 100; ++k) {
+      if (!saa.evading()) {
+        v += (v_cmd - v) * (1e-3 / 0.3);
+        p += v * 1e-3;
+      } else {
+        const RefState s = saa.reference().StateAt(n * dt + k * 1e-3);
+        p = s.p;
+        v = s.v;
+      }
+      const Eigen::Vector3d gap = ((p - trunk).cwiseAbs() - trunk_half).cwiseMax(0.0);
+      const Eigen::Vector3d gap_c = ((p - canopy).cwiseAbs() - canopy_half).cwiseMax(0.0);
+      res.min_range_m = std::min({res.min_range_m, gap.norm(), gap_c.norm()});
+    }
+    if (p.x() > trunk.x() + 1.0) res.pass_time_s = (n + 1) * dt;
+  }
+  std::printf("trunk ahead, go_around %d: passed at %.1f s, closest approach to its surface %.2f m\n",
+              go_around, res.pass_time_s, res.min_range_m);
+  return res;
+}
+
+TEST(PredictiveSaaTest, TrunkDeadAheadIsFlownAroundNotHeldBefore) {
+  const PassResult r = FlyPastTrunk(true);
+  // 7 m at 1.5 m/s is under 5 s; going around and the governed approach take longer,
+  // but well inside tree_approach's 20 s.
+  EXPECT_GT(r.pass_time_s, 0);
+  EXPECT_LT(r.pass_time_s, 15);
+  // Out of the bubble around the surface, up to the creep of the governed approach.
+  EXPECT_GT(r.min_range_m, 1.5 - 0.1);
 }
 
 TEST(PredictiveSaaTest, NothingInViewContinuesAndTheRearIsBlind) {
