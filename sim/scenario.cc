@@ -118,6 +118,8 @@ void LoadPredict(YamlMap& saa, double max_tilt_deg, SaaConfig* c) {
   r.max_jerk_mps3 = m.GetInRange("max_jerk_mps3", r.max_jerk_mps3, kJerk);
   r.max_speed_mps = m.GetInRange("max_speed_mps", r.max_speed_mps, kSpeed);
   r.brake_fraction = m.GetInRange("brake_fraction", r.brake_fraction, kFraction);
+  constexpr Bound kDescentAccel{0.1, 9, "[m/s^2] downward acceleration; past 9 m/s^2 under 0.08 g of thrust is left to steer with"};
+  r.max_descent_accel_mps2 = m.GetInRange("max_descent_accel_mps2", r.max_descent_accel_mps2, kDescentAccel);
   p.governor.uncovered_margin_m = m.GetInRange("uncovered_margin_m", p.governor.uncovered_margin_m, kMarginM);
   p.go_around = m.GetBool("go_around", p.go_around);
   m.Finish();

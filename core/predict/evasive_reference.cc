@@ -22,10 +22,11 @@ Gains GainsOf(const EvasiveParams& p) {
 
 void Check(const EvasiveParams& p) {
   if (!(p.max_tilt_deg > 0 && p.max_tilt_deg < 90 && p.accel_fraction > 0 && p.max_jerk_mps3 > 0 &&
-        p.max_speed_mps > 0 && p.brake_fraction > 0 && p.brake_fraction <= 1 && p.pole1 > 0 &&
+        p.max_speed_mps > 0 && p.brake_fraction > 0 && p.brake_fraction <= 1 &&
+        p.max_descent_accel_mps2 > 0 && p.max_descent_accel_mps2 < control::kGravity && p.pole1 > 0 &&
         p.pole2 > 0 && p.pole3 > 0 && p.step_s > 0)) {
     throw std::invalid_argument(
-        "EvasiveParams: limits, poles and step must be positive, 0 < theta < 90");
+        "EvasiveParams: limits, poles and step must be positive, 0 < theta < 90, a_down < g");
   }
   if (GainsOf(p).ka * p.step_s > 1)
     throw std::invalid_argument("EvasiveParams: k_a h must be <= 1");
@@ -57,11 +58,17 @@ Eigen::Vector3d StepJerk(const RefState& s, const Eigen::Vector3d& g, const Evas
   const double en = e.norm();
   Eigen::Vector3d v_cmd = Eigen::Vector3d::Zero();
   if (en > 0) {
+    // Braking toward the setpoint accelerates along -e: upward moves brake downward, with
+    // at most a_down (-e_z a <= a_down), so their curve uses that share of it instead.
+    const double up = e.z() / en;
+    const double a_avail = up > 0 ? std::min(a_max, p.max_descent_accel_mps2 / up) : a_max;
     const double speed =
-        std::min({k.kp * en, std::sqrt(2 * p.brake_fraction * a_max * en), p.max_speed_mps});
+        std::min({k.kp * en, std::sqrt(2 * p.brake_fraction * a_avail * en), p.max_speed_mps});
     v_cmd = e * (speed / en);
   }
-  const Eigen::Vector3d a_cmd = LimitTilt(Saturate(k.kv * (v_cmd - s.v), a_max), a_max / control::kGravity);
+  Eigen::Vector3d a_cmd = LimitTilt(Saturate(k.kv * (v_cmd - s.v), a_max), a_max / control::kGravity);
+  // Raising a_z shrinks |a| and widens the cone, so a_cmd stays inside both bounds.
+  a_cmd.z() = std::max(a_cmd.z(), -p.max_descent_accel_mps2);
   return Saturate(k.ka * (a_cmd - s.a), p.max_jerk_mps3);
 }
 

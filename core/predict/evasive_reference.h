@@ -7,11 +7,13 @@
 // rotor can give. Instead the reference converges on the setpoint through a third-order
 // cascade, stepped at a fixed h with piecewise-constant jerk (so p, v, a are continuous):
 //   v_cmd = e^ min(k_p |e|, sqrt(2 a_dec |e|), v_max),   e = V - p,
+//           (a_dec = brake_fraction min(a_max, a_down / e^_z) when e points up)
 //   a_cmd = cone(sat_{a_max}(k_v (v_cmd - v))),           |a_cmd| <= a_max,
 //   j     = sat_{j_max}(k_a (a_cmd - a)),                 |j| <= j_max,
 // with a_max = c g tan(theta_max) (c < 1 keeps thrust for the attitude loop), and cone()
 // scaling a into |a_xy| <= (g + a_z) a_max / g, so the thrust direction g e3 + a tilts no
-// more than a level a_max would (a braked climb has less thrust to tilt with). Because
+// more than a level a_max would (a braked climb has less thrust to tilt with), and a_z
+// raised to at least -a_down (thrust stays at least g - a_down). Because
 // k_a h <= 1 and the saturations only shorten j, a + j h lies between a and a_cmd, so
 // both convex bounds hold at every instant once they hold at the start. Near the setpoint the
 // loop is linear, s^3 + k_a s^2 + k_a k_v s + k_a k_v k_p, with the gains placed on three
@@ -37,6 +39,13 @@ struct EvasiveParams {
   // a_dec = 0.35 a_max: the jerk ramp and loop lag need the rest; at 0.5 a 3 m move
   // from rest overshoots by 0.13 m, at 0.35 no move up to 3 m overshoots.
   double brake_fraction = 0.35;
+  // a_down: the largest downward acceleration [m/s^2], as PX4's position controller
+  // bounds it (MPC_ACC_DOWN_MAX, 3 m/s^2 by default). The cone alone lets a reach -a_max
+  // down, leaving 0.2 g of thrust: the rotors then sit at their lower limit, the attitude
+  // loop has no differential thrust left, and a dodge downward rolled the vehicle to 59 deg
+  // in the throw campaign. 3 m/s^2 keeps 0.7 g. An upward move brakes downward, so its
+  // braking curve takes brake_fraction of a_down (of a_down / e_z along a slanted e).
+  double max_descent_accel_mps2 = 3.0;
   // Real poles of the linear tail [rad/s]: the slowest sets the final approach (1/3 s
   // time constant; 90 % of a 1.5 m side-step in 1.1 s, near the 1.0 s a 30 m/s^3 jerk
   // allows); faster inner poles (9, 18) overshoot 0.2 m under the jerk limit.

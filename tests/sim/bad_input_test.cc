@@ -127,6 +127,11 @@ TEST_F(BadInput, PredictiveKeyOutOfBoundsNamesItsKeyAndWhy) {
                  {"saa.predict.horizon_s", "[0.1, 10]", "constant-velocity paths"});
 }
 
+TEST_F(BadInput, PredictiveDescentAccelerationOutOfBoundsSaysWhy) {
+  ExpectRejected("run " + Scenario(Valid()) + " --set saa.predict.max_descent_accel_mps2=9.5",
+                 {"saa.predict.max_descent_accel_mps2", "[0.1, 9]", "thrust"});
+}
+
 TEST_F(BadInput, PredictiveGoAroundMustBeABoolean) {
   ExpectRejected("run " + Scenario(Valid() + "saa: {mode: predictive, predict: {go_around: sometimes}}\n"),
                  {"'saa.predict.go_around'", "expected true or false"});

@@ -87,6 +87,31 @@ TEST(EvasiveReferenceTest, TiltOfTheThrustDirectionStaysWithinTheLevelBound) {
   EXPECT_GT(worst, 0.5 * tan_lim);  // the bound was reached for, not trivially met
 }
 
+TEST(EvasiveReferenceTest, ThrustStaysAboveGravityLessTheDescentLimit) {
+  // Dodges downward (the throw campaign's box from above), from hover and from a cruise:
+  // the reference never asks for more than a_down down, so the rotors keep g - a_down of
+  // thrust for the attitude loop (without the limit a reaches -a_max = -7.8 m/s^2, 0.2 g).
+  const EvasiveParams p;
+  std::mt19937 rng(11);
+  double lowest = 0;
+  for (int run = 0; run < 30; ++run) {
+    EvasiveReference ref(p);
+    RefState s0;
+    s0.v = RandomBall(rng, 2) + Eigen::Vector3d(0, 0, run % 2 ? 1.5 : 0);
+    ref.Restart(0, s0, Eigen::Vector3d(0, 0, -3) + RandomBall(rng, 1.5));
+    for (int k = 1; k <= 2000; ++k) lowest = std::min(lowest, ref.StateAt(k * 0.002).a.z());
+  }
+  EXPECT_GE(lowest, -p.max_descent_accel_mps2 - 1e-9);
+  EXPECT_LT(lowest, -0.9 * p.max_descent_accel_mps2);  // the limit was reached for
+  // And the moves still arrive: 3 m straight down from rest within 3 s, without overshoot.
+  EvasiveReference ref(p);
+  ref.Restart(0, RefState{}, Eigen::Vector3d(0, 0, -3));
+  double deepest = 0;
+  for (int k = 1; k <= 1500; ++k) deepest = std::min(deepest, ref.StateAt(k * 0.002).p.z());
+  EXPECT_NEAR(ref.StateAt(3.0).p.z(), -3, 0.05);
+  EXPECT_GT(deepest, -3 - 0.01);
+}
+
 TEST(EvasiveReferenceTest, ArrivesAndStopsWithoutOvershootFromRest) {
   EvasiveReference ref;
   RefState s0;
