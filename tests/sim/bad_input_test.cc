@@ -132,6 +132,16 @@ TEST_F(BadInput, StereoMeanCostRatioOutOfBoundsNamesItsKeyAndWhy) {
                  {"saa.stereo.mean_cost_ratio", "[0, 1]", "least over mean matching cost"});
 }
 
+TEST_F(BadInput, PredictiveDescentAccelerationOutOfBoundsSaysWhy) {
+  ExpectRejected("run " + Scenario(Valid()) + " --set saa.predict.max_descent_accel_mps2=9.5",
+                 {"saa.predict.max_descent_accel_mps2", "[0.1, 9]", "thrust"});
+}
+
+TEST_F(BadInput, PredictiveGoAroundMustBeABoolean) {
+  ExpectRejected("run " + Scenario(Valid() + "saa: {mode: predictive, predict: {go_around: sometimes}}\n"),
+                 {"'saa.predict.go_around'", "expected true or false"});
+}
+
 TEST_F(BadInput, SetWithBadPath) {
   ExpectRejected("run " + Scenario(Valid()) + " --set 'mission..speed=3'", {"--set", "bad key path"});
 }
