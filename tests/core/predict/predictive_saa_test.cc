@@ -63,6 +63,39 @@ std::vector<int> BoxCells(const grid::GridLayout& L, const Eigen::Vector3d& cent
   return cells;
 }
 
+// The SAA's input of a level drone at p_W flying v_W at time t_s toward waypoint_W.
+PredictiveInput LevelInput(const grid::GridLayout& L, double t_s, const Eigen::Vector3d& p_W,
+                           const Eigen::Vector3d& v_W, const Eigen::Vector3d& waypoint_W) {
+  PredictiveInput in;
+  in.t_s = t_s;
+  in.layout = &L;
+  in.X_WG = GridPose(0, p_W);
+  in.p_WB = p_W;
+  in.v_WB_W = v_W;
+  in.waypoint_W = waypoint_W;
+  in.altitude_m = p_W.z();
+  return in;
+}
+
+// Flies the drone `steps` 1 ms steps from time t0_s: continuing, its velocity follows
+// v_cmd with a 0.3 s lag; evading, it flies the SAA's evasive reference exactly.
+// at(p) sees each position.
+template <class F>
+void Fly(PredictiveSaa& saa, const Eigen::Vector3d& v_cmd, double t0_s, int steps,
+         Eigen::Vector3d& p, Eigen::Vector3d& v, F at) {
+  for (int k = 1; k <= steps; ++k) {
+    if (!saa.evading()) {
+      v += (v_cmd - v) * (1e-3 / 0.3);
+      p += v * 1e-3;
+    } else {
+      const RefState s = saa.reference().StateAt(t0_s + k * 1e-3);
+      p = s.p;
+      v = s.v;
+    }
+    at(p);
+  }
+}
+
 struct ThrowResult {
   double min_gap_m = 1e9;  // closest centre-to-centre distance [m]
   int first_avoid = -1;    // frame of the first avoid decision
@@ -84,14 +117,7 @@ ThrowResult Throw(double speed_mps) {
   for (int n = 0; n <= static_cast<int>(14 / speed_mps / dt); ++n) {
     const double t = n * dt;
     const Eigen::Vector3d box = box0 + t * box_v;
-    PredictiveInput in;
-    in.t_s = t;
-    in.layout = &L;
-    in.X_WG = GridPose(0, p);
-    in.p_WB = p;
-    in.v_WB_W = v;
-    in.waypoint_W = hover;
-    in.altitude_m = p.z();
+    PredictiveInput in = LevelInput(L, t, p, v, hover);
     // The box is probable when a pair sees it (its cells inside the ROI).
     std::vector<int> cells;
     if (saa.coverage().SeesPoint_B(box - p)) cells = BoxCells(L, box - p, half);
@@ -164,14 +190,7 @@ TEST(PredictiveSaaTest, TrunkAheadAtFourMetresPerSecondIsAvoidedAtTheSpeedAwareR
   double range_at_avoid = -1, min_range = 1e9, governed_max = 0;
   bool avoided = false;
   for (int n = 0; n < 100; ++n) {
-    PredictiveInput in;
-    in.t_s = n * dt;
-    in.layout = &L;
-    in.X_WG = GridPose(0, p);
-    in.p_WB = p;
-    in.v_WB_W = v;
-    in.waypoint_W = Eigen::Vector3d(30, 0, 1.5);
-    in.altitude_m = p.z();
+    PredictiveInput in = LevelInput(L, n * dt, p, v, Eigen::Vector3d(30, 0, 1.5));
     const std::vector<int> cells = BoxCells(L, trunk - p, trunk_half);
     in.probable_cells = cells;
     const PredictiveDecision d = saa.Step(in);
@@ -199,19 +218,10 @@ TEST(PredictiveSaaTest, TrunkAheadAtFourMetresPerSecondIsAvoidedAtTheSpeedAwareR
     const Eigen::Vector3d v_cmd = GovernVelocity(cruise, d.d_free, saa.params().governor);
     EXPECT_LE(v_cmd.norm(), cruise.norm() + 1e-12);
     if (avoided && !saa.evading()) governed_max = std::max(governed_max, v_cmd.norm());
-    for (int k = 1; k <= 50; ++k) {
-      if (!saa.evading()) {
-        v += (v_cmd - v) * (1e-3 / 0.3);
-        p += v * 1e-3;
-      } else {
-        const RefState s = saa.reference().StateAt(n * dt + k * 1e-3);
-        p = s.p;
-        v = s.v;
-      }
+    Fly(saa, v_cmd, n * dt, 50, p, v, [&](const Eigen::Vector3d& q) {
       // Distance to the trunk's true surface (its box).
-      const Eigen::Vector3d gap = ((p - trunk).cwiseAbs() - trunk_half).cwiseMax(0.0);
-      min_range = std::min(min_range, gap.norm());
-    }
+      min_range = std::min(min_range, ((q - trunk).cwiseAbs() - trunk_half).cwiseMax(0.0).norm());
+    });
   }
   ASSERT_TRUE(avoided);
   std::printf(
@@ -255,42 +265,22 @@ PassResult FlyPastTrunk(bool go_around) {
   Eigen::Vector3d p(0, 0, 2), v = Eigen::Vector3d::Zero();
   PassResult res;
   for (int n = 0; n < 400 && res.pass_time_s < 0; ++n) {
-    PredictiveInput in;
-    in.t_s = n * dt;
-    in.layout = &L;
-    in.X_WG = GridPose(0, p);
-    in.p_WB = p;
-    in.v_WB_W = v;
-    in.waypoint_W = goal;
-    in.altitude_m = p.z();
+    PredictiveInput in = LevelInput(L, n * dt, p, v, goal);
     std::vector<int> cells = BoxCells(L, trunk - p, trunk_half);
     for (int c : BoxCells(L, canopy - p, canopy_half)) cells.push_back(c);
     std::sort(cells.begin(), cells.end());
     cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
     in.probable_cells = cells;
     const PredictiveDecision d = saa.Step(in);
-    if (getenv("DBG")) {
-      std::printf("pass frame %d p %s v %s kind %d sp %s feas %d threats %zu\n", n, Fmt(p).c_str(),
-                  Fmt(v).c_str(), static_cast<int>(d.kind), Fmt(d.setpoint_W).c_str(),
-                  d.evasion.feasible, d.threats.size());
-    }
     const Eigen::Vector3d to_goal = goal - p;
     const Eigen::Vector3d want = to_goal.norm() > 1e-9 ? Eigen::Vector3d(to_goal.normalized() * cruise)
                                                        : Eigen::Vector3d::Zero();
     const Eigen::Vector3d v_cmd = GovernVelocity(want, d.d_free, saa.params().governor);
-    for (int k = 1; k <= 100; ++k) {
-      if (!saa.evading()) {
-        v += (v_cmd - v) * (1e-3 / 0.3);
-        p += v * 1e-3;
-      } else {
-        const RefState s = saa.reference().StateAt(n * dt + k * 1e-3);
-        p = s.p;
-        v = s.v;
-      }
-      const Eigen::Vector3d gap = ((p - trunk).cwiseAbs() - trunk_half).cwiseMax(0.0);
-      const Eigen::Vector3d gap_c = ((p - canopy).cwiseAbs() - canopy_half).cwiseMax(0.0);
-      res.min_range_m = std::min({res.min_range_m, gap.norm(), gap_c.norm()});
-    }
+    Fly(saa, v_cmd, n * dt, 100, p, v, [&](const Eigen::Vector3d& q) {
+      const double gap = ((q - trunk).cwiseAbs() - trunk_half).cwiseMax(0.0).norm();
+      const double gap_c = ((q - canopy).cwiseAbs() - canopy_half).cwiseMax(0.0).norm();
+      res.min_range_m = std::min({res.min_range_m, gap, gap_c});
+    });
     if (p.x() > trunk.x() + 1.0) res.pass_time_s = (n + 1) * dt;
   }
   std::printf("trunk ahead, go_around %d: passed at %.1f s, closest approach to its surface %.2f m\n",
@@ -306,6 +296,10 @@ TEST(PredictiveSaaTest, TrunkDeadAheadIsFlownAroundNotHeldBefore) {
   EXPECT_LT(r.pass_time_s, 15);
   // Out of the bubble around the surface, up to the creep of the governed approach.
   EXPECT_GT(r.min_range_m, 1.5 - 0.1);
+  // Ranked by the straight line to the waypoint, the setpoints end on the bubble before
+  // the trunk: the drone creeps from hold to hold and takes far longer, if it passes.
+  const PassResult held = FlyPastTrunk(false);
+  EXPECT_TRUE(held.pass_time_s < 0 || held.pass_time_s > r.pass_time_s + 5) << held.pass_time_s;
 }
 
 TEST(PredictiveSaaTest, NothingInViewContinuesAndTheRearIsBlind) {

@@ -5,37 +5,11 @@
 // (cells, objects, verdicts) are still made per frame.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include "core/saa/pipeline.h"
-
-namespace {
-// A request this large is a buffer of an image (a 320 x 240 float image is 300 KB)
-// or of a cloud (a few thousand points), never one of the decision's cell lists.
-constexpr std::size_t kLarge = 64 * 1024;
-std::atomic<long> g_large{0};  // operator new calls of at least kLarge bytes
-std::atomic<long> g_all{0};    // all operator new calls
-}  // namespace
-
-// GCC 12 flags free() of operator new's memory, which is malloc's here.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-// The replaceable global forms; the rest (arrays, nothrow) forward to these.
-void* operator new(std::size_t n) {
-  ++g_all;
-  if (n >= kLarge) ++g_large;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/core/counting_new.h"
 
 namespace saa {
 namespace {
@@ -82,19 +56,19 @@ TEST(PipelineAllocation, NoImageOrCloudSizedAllocationAfterTheFirstFrame) {
   }
   std::vector<const void*> storage;
   for (const cv::Mat1f& d : pipe.Match(in.pairs, nullptr)) storage.push_back(d.data);
-  const long before = g_large.load();
+  const long before = alloc_count::g_large_allocations.load();
   for (int k : {2, 0, 3, 1}) {
     in.pairs = frames[k];
     const Decision dec = pipe.Process(in);
     EXPECT_GT(dec.num_points, 20000) << "frame " << k;
   }
-  EXPECT_EQ(g_large.load() - before, 0);
+  EXPECT_EQ(alloc_count::g_large_allocations.load() - before, 0);
   const std::vector<cv::Mat1f>& last = pipe.Match(in.pairs, nullptr);
   for (size_t i = 0; i < last.size(); ++i) EXPECT_EQ(last[i].data, storage[i]) << "pair " << i;
   // The counter does count: a fresh pipeline's first frame makes its buffers.
-  const long fresh = g_large.load();
+  const long fresh = alloc_count::g_large_allocations.load();
   Pipeline(pipe.rigs(), SaaParams{}).Process(in);
-  EXPECT_GT(g_large.load() - fresh, 3);
+  EXPECT_GT(alloc_count::g_large_allocations.load() - fresh, 3);
 }
 
 }  // namespace

@@ -3,32 +3,11 @@
 // and the output image keeps its storage.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 #include <string>
 
 #include "core/stereo/block_matcher.h"
-
-namespace {
-std::atomic<long> g_allocations{0};  // operator new calls so far
-}  // namespace
-
-// GCC 12 flags free() of operator new's memory, which is malloc's here.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-// The replaceable global forms; the rest (arrays, nothrow) forward to these.
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/core/counting_new.h"
 
 namespace saa::stereo {
 namespace {
@@ -59,16 +38,16 @@ TEST_P(MatcherAllocation, NoAllocationAfterTheFirstFrame) {
     cv::Mat1f disparity;
     matcher.Compute(a, b, disparity);  // the first frame sizes every buffer
     const void* storage = disparity.data;
-    const long before = g_allocations.load();
+    const long before = saa::alloc_count::g_allocations.load();
     for (int frame = 0; frame < 4; ++frame) {
       matcher.Compute(frame % 2 ? a : c, frame % 2 ? b : d, disparity);
       EXPECT_EQ(disparity.data, storage) << "frame " << frame;
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << "lr " << lr;
+    EXPECT_EQ(saa::alloc_count::g_allocations.load() - before, 0) << "lr " << lr;
     // The counter does count: a new matcher allocates its buffers.
-    const long fresh = g_allocations.load();
+    const long fresh = saa::alloc_count::g_allocations.load();
     CensusMatcher(p).Compute(a, b, disparity);
-    EXPECT_GT(g_allocations.load() - fresh, 5);
+    EXPECT_GT(saa::alloc_count::g_allocations.load() - fresh, 5);
   }
 }
 
