@@ -59,13 +59,14 @@ void Perception::RecordState(const mjData* d) {
   while (static_cast<int>(history_.size()) > k) history_.pop_front();
 }
 
-std::vector<StereoImages> Perception::RenderPairs(mjData* d) {
-  std::vector<StereoImages> pairs(rigs_.size());
+std::vector<StereoImages>& Perception::RenderPairs(mjData* d) {
+  std::vector<StereoImages>& pairs = pairs_;
+  pairs.resize(rigs_.size());
   renderer_.UpdateScene(d);
   const bool desync = sc_.noise.right_offset_steps > 0 && !history_.empty();
   for (size_t i = 0; i < rigs_.size(); ++i) {
-    pairs[i].left = renderer_.RenderCamera(rigs_[i].cam_l, false, false).gray;
-    if (!desync) pairs[i].right = renderer_.RenderCamera(rigs_[i].cam_r, false, false).gray;
+    renderer_.RenderCameraGray(rigs_[i].cam_l, pairs[i].left);
+    if (!desync) renderer_.RenderCameraGray(rigs_[i].cam_r, pairs[i].right);
   }
   if (desync) {
     // The right cameras' shutters lag by right_offset_steps physics steps.
@@ -76,7 +77,7 @@ std::vector<StereoImages> Perception::RenderPairs(mjData* d) {
     mj_kinematics(m_, stale_.get());
     mj_camlight(m_, stale_.get());
     renderer_.UpdateScene(stale_.get());
-    for (size_t i = 0; i < rigs_.size(); ++i) pairs[i].right = renderer_.RenderCamera(rigs_[i].cam_r, false, false).gray;
+    for (size_t i = 0; i < rigs_.size(); ++i) renderer_.RenderCameraGray(rigs_[i].cam_r, pairs[i].right);
   }
   return pairs;
 }
@@ -108,7 +109,9 @@ PerceptionFrame Perception::Process(mjData* d, const control::BodyState& s, cons
     return f;
   }
   const Stopwatch render;
-  std::vector<StereoImages> pairs = RenderPairs(d);
+  // The perception's own images, which the next frame renders over: what outlives
+  // this frame is cloned.
+  std::vector<StereoImages>& pairs = RenderPairs(d);
   f.render_ms = render.ms();
   // The noise-free shadow pass needs the clean images (and, desynchronised, the
   // right views at the true time).
@@ -144,7 +147,7 @@ PerceptionFrame Perception::Process(mjData* d, const control::BodyState& s, cons
   for (auto& di : disp) f.blobs += AddDisparityBlobs(di, nz, rng_);
   f.decision = pipeline_.Decide(disp, in, times);
   if (keep_images) {
-    for (const auto& p : pairs) f.lefts.push_back(p.left);
+    for (const auto& p : pairs) f.lefts.push_back(p.left.clone());
     for (const auto& di : disp) f.disparities.push_back(di.clone());
   }
   return f;

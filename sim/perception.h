@@ -82,7 +82,7 @@ class Perception {
   struct Snapshot {
     std::vector<double> qpos, mocap_pos, mocap_quat;
   };
-  std::vector<StereoImages> RenderPairs(mjData* d);
+  std::vector<StereoImages>& RenderPairs(mjData* d);
   // The scorer's views, rendered apart so they cost the pipeline's timing nothing:
   // truth depth per left camera and, with noise on (shadow), the noise-free pairs at
   // the true time. pairs: the frame's views, before noise.
@@ -95,6 +95,7 @@ class Perception {
   Pipeline pipeline_;
   std::mt19937_64 rng_;             // noise draws, seeded from the scenario
   std::deque<Snapshot> history_;    // last right_offset_steps states, oldest first
+  std::vector<StereoImages> pairs_;  // RenderPairs' images, reused from frame to frame
   DataPtr stale_;                   // scratch data for desynchronised views
   double ground_z_ = 0;             // height of the ground plane [m]
 };

@@ -213,6 +213,19 @@ void Renderer::UpdateScene(mjData* d) {
 }
 
 RenderedView Renderer::RenderCamera(int cam_id, bool want_rgb, bool want_depth) {
+  RasterCamera(cam_id, want_depth);
+  return impl_->Convert(want_rgb, want_depth);
+}
+
+void Renderer::RenderCameraGray(int cam_id, cv::Mat1b& gray) {
+  RasterCamera(cam_id, false);
+  Impl& s = *impl_;
+  cv::cvtColor(s.raw_rgb, s.raw_gray, cv::COLOR_RGB2GRAY);
+  gray.create(s.raw_gray.rows, s.raw_gray.cols);  // no-op at the right size
+  cv::flip(s.raw_gray, gray, 0);
+}
+
+void Renderer::RasterCamera(int cam_id, bool want_depth) {
   Impl& s = *impl_;
   s.RequireScene();
   if (cam_id < 0 || cam_id >= s.m->ncam) {
@@ -229,7 +242,6 @@ RenderedView Renderer::RenderCamera(int cam_id, bool want_rgb, bool want_depth) 
   cam.fixedcamid = cam_id;
   mjv_updateCamera(s.m, s.d, &cam, &s.scn);
   s.Raster(s.built_ngeom, want_depth);  // appended geoms are for free views only
-  return s.Convert(want_rgb, want_depth);
 }
 
 RenderedView Renderer::RenderFree(const mjvCamera& cam, const mjvOption& opt, bool want_depth) {

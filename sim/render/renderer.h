@@ -52,6 +52,9 @@ class Renderer {
   // made; rgb and depth only when asked. Throws std::out_of_range for a bad cam_id
   // and std::logic_error before the first UpdateScene.
   RenderedView RenderCamera(int cam_id, bool want_rgb, bool want_depth);
+  // The same view's gray image only, into gray (its storage reused when it has the
+  // framebuffer's size), so a perception frame allocates no image.
+  void RenderCameraGray(int cam_id, cv::Mat1b& gray);
 
   // A view from any camera with any options (a chase view can show group 3), with
   // gray and rgb, and depth when asked. Rebuilds the scene with opt from the mjData
@@ -66,6 +69,8 @@ class Renderer {
   mjvScene* scene();
 
  private:
+  void RasterCamera(int cam_id, bool want_depth);  // RenderCamera's raster, into the read-back buffers
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

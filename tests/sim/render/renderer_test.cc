@@ -322,6 +322,30 @@ TEST(RendererTest, OutputsOnlyWhatIsAsked) {
   EXPECT_EQ(cv::norm(gray_of_rgb, all.gray, cv::NORM_INF), 0);
 }
 
+// RenderCameraGray gives RenderCamera's gray image into a caller's image, whose
+// storage it keeps from view to view once it has the framebuffer's size.
+TEST(RendererTest, GrayIntoAGivenImageIsTheViewsGrayAndKeepsItsStorage) {
+  const ModelPtr m = LoadModel(kHullModel);
+  const DataPtr d = MakeData(m.get());
+  Renderer r(m.get());
+  r.UpdateScene(d.get());
+  cv::Mat1b gray;
+  r.RenderCameraGray(0, gray);
+  ASSERT_EQ(gray.size(), cv::Size(320, 240));
+  EXPECT_EQ(cv::norm(gray, r.RenderCamera(0, false, false).gray, cv::NORM_INF), 0);
+  EXPECT_GT(cv::countNonZero(gray), 0);  // a view, not a cleared buffer
+  const uchar* storage = gray.data;
+  d->qpos[0] += 0.5;  // another view of the same model
+  mj_forward(m.get(), d.get());
+  r.UpdateScene(d.get());
+  r.RenderCameraGray(0, gray);
+  EXPECT_EQ(gray.data, storage);
+  EXPECT_EQ(cv::norm(gray, r.RenderCamera(0, false, false).gray, cv::NORM_INF), 0);
+  cv::Mat1b small(10, 10);
+  r.RenderCameraGray(0, small);  // a wrong-sized image is remade
+  EXPECT_EQ(small.size(), cv::Size(320, 240));
+}
+
 TEST(RendererTest, TwoRenderersShareTheContextWithoutInterfering) {
   const ModelPtr m_a = LoadModel(kHullModel);
   const ModelPtr m_b = LoadModel(R"(
