@@ -34,6 +34,7 @@ constexpr Bound kPhysicsHz{100, 1e5, "[Hz] steps of at most 10 ms resolve contac
 constexpr Bound kRateHz{1e-2, 1e5, "[Hz] at least one tick per 100 s, at most the physics rate"};
 constexpr Bound kLatency{0, 10, "[s] a decision older than 10 s is no decision; each pending one is kept"};
 constexpr Bound kBandwidth{0.01, 1000, "[rad/s] of the evasive reference"};
+constexpr Bound kDescentAccel{0.1, 9, "[m/s^2] downward acceleration; past 9 m/s^2 under 0.08 g of thrust is left to steer with"};
 constexpr Bound kAltitude{0, 1e4, "[m] up to 10 km"};
 constexpr Bound kGrey{0, 255, "[grey levels] of an 8-bit image"};
 constexpr Bound kRatio{0, 10, "a ratio of matching costs"};
@@ -119,7 +120,6 @@ void LoadPredict(YamlMap& saa, double max_tilt_deg, SaaConfig* c) {
   r.max_jerk_mps3 = m.GetInRange("max_jerk_mps3", r.max_jerk_mps3, kJerk);
   r.max_speed_mps = m.GetInRange("max_speed_mps", r.max_speed_mps, kSpeed);
   r.brake_fraction = m.GetInRange("brake_fraction", r.brake_fraction, kFraction);
-  constexpr Bound kDescentAccel{0.1, 9, "[m/s^2] downward acceleration; past 9 m/s^2 under 0.08 g of thrust is left to steer with"};
   r.max_descent_accel_mps2 = m.GetInRange("max_descent_accel_mps2", r.max_descent_accel_mps2, kDescentAccel);
   p.governor.uncovered_margin_m = m.GetInRange("uncovered_margin_m", p.governor.uncovered_margin_m, kMarginM);
   p.go_around = m.GetBool("go_around", p.go_around);

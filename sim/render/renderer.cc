@@ -115,13 +115,18 @@ struct Renderer::Impl {
       cv::flip(raw_rgb, v.rgb, 0);
       cv::cvtColor(v.rgb, v.gray, cv::COLOR_RGB2GRAY);
     } else {
-      cv::cvtColor(raw_rgb, raw_gray, cv::COLOR_RGB2GRAY);
-      cv::flip(raw_gray, v.gray, 0);
+      GrayInto(v.gray);
     }
     if (want_depth) {
       ConvertDepth(&v.depth_m);
     }
     return v;
+  }
+
+  // The read-back's gray image, top-down, into gray (its storage kept at the right size).
+  void GrayInto(cv::Mat1b& gray) {
+    cv::cvtColor(raw_rgb, raw_gray, cv::COLOR_RGB2GRAY);
+    cv::flip(raw_gray, gray, 0);
   }
 
   // z-depth [m] from the read-back depth buffer, top-down; +inf for sky.
@@ -219,10 +224,7 @@ RenderedView Renderer::RenderCamera(int cam_id, bool want_rgb, bool want_depth) 
 
 void Renderer::RenderCameraGray(int cam_id, cv::Mat1b& gray) {
   RasterCamera(cam_id, false);
-  Impl& s = *impl_;
-  cv::cvtColor(s.raw_rgb, s.raw_gray, cv::COLOR_RGB2GRAY);
-  gray.create(s.raw_gray.rows, s.raw_gray.cols);  // no-op at the right size
-  cv::flip(s.raw_gray, gray, 0);
+  impl_->GrayInto(gray);
 }
 
 void Renderer::RasterCamera(int cam_id, bool want_depth) {
