@@ -131,6 +131,7 @@ PerceptionFrame Perception::Process(mjData* d, const control::BodyState& s, cons
   in.t_s = f.t;
   in.flown_reference = flown;
   in.waypoint_W = waypoint_W;
+  in.cruise_speed_mps = sc_.mission.limits.cruise_speed_mps;
   in.altitude_m = std::isfinite(ground_z_) ? p_WB.z() - ground_z_ : kNoGroundAltitude_m;
   StageTimes times;
   // The pipeline's own images, which its next Match (the scorer's shadow pass

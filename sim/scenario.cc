@@ -123,6 +123,7 @@ void LoadPredict(YamlMap& saa, double max_tilt_deg, SaaConfig* c) {
   r.max_descent_accel_mps2 = m.GetInRange("max_descent_accel_mps2", r.max_descent_accel_mps2, kDescentAccel);
   p.governor.uncovered_margin_m = m.GetInRange("uncovered_margin_m", p.governor.uncovered_margin_m, kMarginM);
   p.go_around = m.GetBool("go_around", p.go_around);
+  p.early_resume = m.GetBool("early_resume", p.early_resume);
   m.Finish();
   // One bubble, horizon, latency, frame period and tilt for every stage.
   const double frame_s = 1.0 / c->perception_hz;

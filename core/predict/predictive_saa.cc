@@ -31,6 +31,23 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+bool PredictiveSaa::ClearToResume(const PredictiveInput& in, std::span<const MovingObstacle> moving,
+                                  std::span<const Eigen::Vector3d> static_cells) const {
+  const Eigen::Vector3d to_go = in.waypoint_W - in.p_WB;
+  // Near the waypoint the direction means nothing; and a drone already faster than the
+  // cruise keeps its speed for a while.
+  if (!(in.resume_speed_mps > 0) || to_go.norm() < params_.settle_distance_m) return false;
+  const Eigen::Vector3d v_go_W =
+      to_go.normalized() * std::max(in.resume_speed_mps, in.v_WB_W.norm());
+  if (AssessStatic(static_cells, in.p_WB, v_go_W, params_.threat, params_.static_cell_pad_m).threat) {
+    return false;
+  }
+  for (const MovingObstacle& m : moving) {
+    if (AssessMoving(m.p_W, m.v_W, m.extent_m, in.p_WB, v_go_W, params_.threat).threat) return false;
+  }
+  return true;
+}
+
 PredictiveSaa::PredictiveSaa(std::vector<geometry::StereoRig> rigs, const PredictiveParams& params)
     : params_(params),
       coverage_(std::move(rigs), params.coverage),
@@ -66,7 +83,8 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   // their cells (a tentative track is a probable object the paper would already test).
   t0 = std::chrono::steady_clock::now();
   std::vector<MovingObstacle> moving;
-  std::vector<Eigen::Vector3d> static_cells;
+  std::vector<Eigen::Vector3d> static_cells;            // static and tentative tracks'
+  std::vector<Eigen::Vector3d> confirmed_static_cells;  // static tracks' only
   double t_star = std::numeric_limits<double>::infinity();
   bool all_static = true;
   for (const Track& t : tracker_.tracks()) {
@@ -81,6 +99,14 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
       static_cells.insert(static_cells.end(), t.cells_W.begin(), t.cells_W.end());
       e.verdict =
           AssessStatic(t.cells_W, in.p_WB, in.v_WB_W, params_.threat, params_.static_cell_pad_m);
+      if (t.state == TrackState::kTentative) {
+        // Seen once: the paper's bubble only. The speed-aware range waits for the
+        // confirmation (two frames of three), so a matcher's noise blob 2 m ahead does not
+        // stop a cruise, while a real obstacle is confirmed well before that range.
+        e.verdict.threat = e.verdict.floor;
+      } else {
+        confirmed_static_cells.insert(confirmed_static_cells.end(), t.cells_W.begin(), t.cells_W.end());
+      }
     }
     if (e.verdict.threat) {
       t_star = std::min(t_star, e.verdict.cpa.t_star_s);
@@ -135,17 +161,27 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
     m.v = in.v_WB_W;
     return m;
   };
+  // Going round static cells: with the threats gone but the way on to the waypoint still
+  // blocked, the next setpoint along the way round is chosen now, instead of stopping at
+  // this one and being threatened again on resuming (a wall took a side-step a cycle).
+  bool go_on = false;
   if (d.threats.empty() && evading_) {
     const RefState now = flown_now();
-    if (now.v.norm() >= params_.settle_speed_mps ||
-        (now.p - current_setpoint_W_).norm() >= params_.settle_distance_m) {
+    const bool settling = now.v.norm() >= params_.settle_speed_mps ||
+                          (now.p - current_setpoint_W_).norm() >= params_.settle_distance_m;
+    const bool clear = params_.early_resume && ClearToResume(in, moving, confirmed_static_cells);
+    // Only while the manoeuvre is under way: one that has settled (the next setpoint
+    // was this one) resumes as before, so the drone never waits in front of a blocked way.
+    go_on = settling && params_.early_resume && params_.go_around && !clear && moving.empty() &&
+            !confirmed_static_cells.empty();
+    if (settling && !clear && !go_on) {
       d.kind = braking_ ? avoid::AvoidKind::kBrake : avoid::AvoidKind::kAvoid;
       d.setpoint_W = current_setpoint_W_;
       d.tracks = tracker_.tracks();
       return d;
     }
   }
-  if (d.threats.empty()) {
+  if (d.threats.empty() && !go_on) {
     d.kind = avoid::AvoidKind::kContinue;
     d.setpoint_W = in.waypoint_W;
     evading_ = braking_ = false;

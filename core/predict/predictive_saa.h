@@ -10,9 +10,10 @@
 //
 // Per frame: Step(input) -> decision. kind kContinue: no threat; the caller flies its own
 // trajectory toward the waypoint, its velocity limited by GovernVelocity(v, d_free).
-// kAvoid / kBrake: the caller flies reference() (also after the threats have gone, until
-// the manoeuvre has settled) (restarted here from the reference state
-// the caller was flying, so p, v, a stay continuous) toward setpoint_W.
+// kAvoid / kBrake: the caller flies reference() toward setpoint_W (restarted here from the
+// reference state the caller was flying, so p, v, a stay continuous), also after the
+// threats have gone, until the manoeuvre has settled or flying on toward the waypoint
+// threatens nothing (early_resume).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -59,6 +60,12 @@ struct PredictiveParams {
   // waypoint the straight line's best setpoint is the trunk's bubble, where the drone
   // stops instead of going around. false: eq. 7's |V - W_n| throughout.
   bool go_around = true;
+  // Hand control back as soon as the threats are gone and flying on toward the waypoint
+  // at the resumed speed (PredictiveInput::resume_speed_mps) would threaten nothing,
+  // instead of stopping at every evasive setpoint first. Going round a trunk takes a few
+  // side-steps; settling after each one made the noisy tree miss its goal in time.
+  // false: every manoeuvre settles.
+  bool early_resume = true;
 };
 
 struct PredictiveInput {
@@ -75,6 +82,9 @@ struct PredictiveInput {
   // starts a latency after the decision flies its own copy of reference()). None:
   // reference() while evading, else the measured p, v with a = 0.
   std::optional<RefState> flown_reference;
+  // The speed the waypoint guidance flies at when it resumes (its cruise) [m/s]: an early
+  // resume is tested at it. 0: unknown, every manoeuvre settles.
+  double resume_speed_mps = 0;
 };
 
 struct ThreatEntry {
@@ -115,6 +125,12 @@ class PredictiveSaa {
   const PredictiveParams& params() const { return params_; }
 
  private:
+  // With the threats gone: flying from here toward the waypoint at the resume speed
+  // threatens none of this frame's moving tracks and confirmed static cells (the early
+  // resume's test; a tentative track threatens only inside the bubble, whatever the speed).
+  bool ClearToResume(const PredictiveInput& in, std::span<const MovingObstacle> moving,
+                     std::span<const Eigen::Vector3d> static_cells) const;
+
   PredictiveParams params_;
   Coverage coverage_;
   Tracker tracker_;

@@ -146,6 +146,7 @@ Decision Pipeline::Decide(const std::vector<cv::Mat1f>& disparities, const Frame
     pin.waypoint_W = in.waypoint_W;
     pin.altitude_m = in.altitude_m;
     pin.flown_reference = in.flown_reference;
+    pin.resume_speed_mps = in.cruise_speed_mps;
     out.predictive = predictive_->Step(pin);
     out.avoid.kind = out.predictive->kind;
     out.avoid.radius_m = params_.predict.threat.bubble_radius_m;

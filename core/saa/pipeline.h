@@ -70,6 +70,7 @@ struct FrameInput {
   std::optional<predict::RefState> flown_reference;
   Eigen::Vector3d waypoint_W = Eigen::Vector3d::Zero();     // W_n, world [m]
   double altitude_m = 0;                                    // height of B above the ground [m]
+  double cruise_speed_mps = 0;  // the guidance's cruise (predictive mode's early resume; 0: unknown) [m/s]
 };
 
 // Wall-clock time of each stage of one frame [ms].

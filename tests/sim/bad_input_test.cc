@@ -142,6 +142,13 @@ TEST_F(BadInput, PredictiveGoAroundMustBeABoolean) {
                  {"'saa.predict.go_around'", "expected true or false"});
 }
 
+TEST_F(BadInput, PredictiveEarlyResumeMustBeABoolean) {
+  ExpectRejected("run " + Scenario(Valid() + "saa: {mode: predictive, predict: {early_resume: 2}}\n"),
+                 {"'saa.predict.early_resume'", "expected true or false"});
+  ExpectRejected("run " + Scenario(Valid()) + " --set saa.predict.early_resume=2",
+                 {"saa.predict.early_resume", "expected true or false"});
+}
+
 TEST_F(BadInput, SetWithBadPath) {
   ExpectRejected("run " + Scenario(Valid()) + " --set 'mission..speed=3'", {"--set", "bad key path"});
 }
