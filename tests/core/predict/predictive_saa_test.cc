@@ -2,7 +2,9 @@
 // probable ROI cells a box or a trunk would fill, frame after frame, with the drone
 // following the evasive reference exactly. A box thrown head-on at 6 m/s is dodged with
 // room to spare and never braked for; a trunk ahead at 4 m/s triggers avoidance at the
-// speed-aware range, not at the paper's 1.5 m; nothing in view continues.
+// speed-aware range, not at the paper's 1.5 m, and is flown round without a stop at each
+// side-step; an object seen once threatens only inside the paper's bubble; nothing in view
+// continues.
 #include "core/predict/predictive_saa.h"
 
 #include <gtest/gtest.h>
@@ -245,12 +247,13 @@ struct PassResult {
   double pass_time_s = -1;
   double min_range_m = 1e9;
 };
-PassResult FlyPastTrunk(bool go_around) {
+PassResult FlyPastTrunk(bool go_around, bool early_resume = true) {
   const grid::GridLayout L = grid::MakeGridLayout(grid::GridParams{});
   // The scenario loader's settings for 10 Hz frames and 50 ms latency: one braking
   // deceleration (the evasive reference's) for the bubble and the governor.
   PredictiveParams params;
   params.go_around = go_around;
+  params.early_resume = early_resume;
   params.threat.latency_s = params.governor.latency_s = 0.05 + 0.04;
   params.threat.frame_period_s = params.governor.frame_period_s = 0.1;
   params.threat.brake_fraction =
@@ -266,6 +269,7 @@ PassResult FlyPastTrunk(bool go_around) {
   PassResult res;
   for (int n = 0; n < 400 && res.pass_time_s < 0; ++n) {
     PredictiveInput in = LevelInput(L, n * dt, p, v, goal);
+    in.resume_speed_mps = cruise;
     std::vector<int> cells = BoxCells(L, trunk - p, trunk_half);
     for (int c : BoxCells(L, canopy - p, canopy_half)) cells.push_back(c);
     std::sort(cells.begin(), cells.end());
@@ -283,8 +287,10 @@ PassResult FlyPastTrunk(bool go_around) {
     });
     if (p.x() > trunk.x() + 1.0) res.pass_time_s = (n + 1) * dt;
   }
-  std::printf("trunk ahead, go_around %d: passed at %.1f s, closest approach to its surface %.2f m\n",
-              go_around, res.pass_time_s, res.min_range_m);
+  std::printf(
+      "trunk ahead, go_around %d, early_resume %d: passed at %.1f s, closest approach to its "
+      "surface %.2f m\n",
+      go_around, early_resume, res.pass_time_s, res.min_range_m);
   return res;
 }
 
@@ -300,6 +306,47 @@ TEST(PredictiveSaaTest, TrunkDeadAheadIsFlownAroundNotHeldBefore) {
   // the trunk: the drone creeps from hold to hold and takes far longer, if it passes.
   const PassResult held = FlyPastTrunk(false);
   EXPECT_TRUE(held.pass_time_s < 0 || held.pass_time_s > r.pass_time_s + 5) << held.pass_time_s;
+}
+
+TEST(PredictiveSaaTest, GoingRoundATrunkDoesNotStopAtEachSideStep) {
+  // Settling at every setpoint before resuming: each side-step ends in a stop, the resumed
+  // cruise toward the waypoint is threatened again, and the next side-step starts from rest.
+  const PassResult settled = FlyPastTrunk(true, false);
+  const PassResult on = FlyPastTrunk(true, true);
+  ASSERT_GT(settled.pass_time_s, 0);
+  ASSERT_GT(on.pass_time_s, 0);
+  // Measured 11.1 s settled against 7.4 s; 2 s is well over the jitter of a 10 Hz frame
+  // schedule.
+  EXPECT_LT(on.pass_time_s, settled.pass_time_s - 2) << on.pass_time_s << " vs " << settled.pass_time_s;
+  EXPECT_GT(on.min_range_m, 1.5 - 0.1);  // the same bubble, up to the governed creep
+}
+
+TEST(PredictiveSaaTest, AnObjectSeenOnceThreatensOnlyInsideThePapersBubble) {
+  // A 0.4 m blob ahead of a drone cruising at 2 m/s, in its first frame (a tentative
+  // track): at 2 m it is inside the speed-aware range (s_eff about 2.3 m at 2 m/s) but
+  // outside the paper's 1.5 m bubble, at 1.2 m inside both.
+  const grid::GridLayout L = grid::MakeGridLayout(grid::GridParams{});
+  const Eigen::Vector3d p(0, 0, 2), v(2, 0, 0), goal(10, 0, 2), half(0.2, 0.2, 0.2);
+  for (const double ahead_m : {2.0, 1.2}) {
+    PredictiveSaa saa(M100Rigs());
+    PredictiveInput in = LevelInput(L, 0, p, v, goal);
+    const std::vector<int> cells = BoxCells(L, Eigen::Vector3d(ahead_m + 0.2, 0, 0), half);
+    in.probable_cells = cells;
+    const PredictiveDecision d = saa.Step(in);
+    ASSERT_EQ(saa.tracker().tracks().size(), 1u);
+    EXPECT_EQ(saa.tracker().tracks()[0].state, TrackState::kTentative);
+    if (ahead_m > 1.5) {
+      EXPECT_TRUE(d.threats.empty()) << ahead_m;
+      EXPECT_EQ(d.kind, avoid::AvoidKind::kContinue);
+      // Confirmed in the next frame, the same blob is a threat at the speed-aware range.
+      PredictiveInput next = LevelInput(L, 0.1, p, v, goal);
+      next.probable_cells = cells;
+      EXPECT_FALSE(saa.Step(next).threats.empty());
+    } else {
+      ASSERT_EQ(d.threats.size(), 1u) << ahead_m;
+      EXPECT_TRUE(d.threats[0].verdict.floor);
+    }
+  }
 }
 
 TEST(PredictiveSaaTest, NothingInViewContinuesAndTheRearIsBlind) {
