@@ -77,19 +77,6 @@ void BasinUniqueness(const RowJob& job) {
   }
 }
 
-// The mean-cost test (MatcherParams::mean_cost_check) of columns [x_out, x_end], from
-// the stored row costs; shared by every kernel path. Every lane is feasible there, so
-// this is MeanCostOk with n = D, without its mask.
-SAA_SHARED_CLONES void MeanCostRow(const RowJob& job) {
-  const int D = job.num_disparities;
-  for (int x = job.x_out; x <= job.x_end; ++x) {
-    const uint16_t* a = job.row_costs + static_cast<size_t>(x) * D;
-    uint32_t sum = 0;
-    for (int j = 0; j < D; ++j) sum += a[j];
-    job.mean_ok[x] = static_cast<double>(job.best_cost[x]) * D <= job.mean_cost_ratio * sum;
-  }
-}
-
 // MatcherParams::border_reduced_range: winners of columns [m, x_out) over their
 // feasible lanes (d <= x - m), from the stored row costs, then the usual checks
 // (FinishPixel); a winner at the limit d = x - m is rejected. Shared by every
@@ -340,7 +327,6 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
       for (int x = 0; x < W; ++x) texture_prefix_[x + 1] = texture_prefix_[x] + texture_cols_[x];
     }
     if (p.uniqueness_check && p.uniqueness_basin) BasinUniqueness(job);
-    if (p.mean_cost_check) MeanCostRow(job);
     job.out = disparity->ptr<float>(y);
     finish(job);
     if (p.border_reduced_range) BorderRow(job, p.uniqueness_basin);

@@ -119,6 +119,7 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
   const __m256i inf = _mm256_set1_epi16(static_cast<short>(kInfeasibleCost));
   const __m256i none = _mm256_set1_epi16(-1);
   const __m256i lane = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m256i ones = _mm256_set1_epi16(1);
   __m256i jvec[N], dvec[N], A[N], M[N], I[N];
   for (int g = 0; g < N; ++g) {
     jvec[g] = _mm256_add_epi16(lane, _mm256_set1_epi16(static_cast<short>(16 * g)));
@@ -164,6 +165,17 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
       }
       job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
       job.best_cost[x] = best;
+      if (job.mean_cost) {
+        // Every lane is feasible here, and costs are below 0x8000, so vpmaddwd's signed
+        // pair sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
+        __m256i sum = _mm256_madd_epi16(Am[0], ones);
+        for (int g = 1; g < N; ++g) sum = _mm256_add_epi32(sum, _mm256_madd_epi16(Am[g], ones));
+        __m128i s4 = _mm_add_epi32(_mm256_castsi256_si128(sum), _mm256_extracti128_si256(sum, 1));
+        s4 = _mm_add_epi32(s4, _mm_unpackhi_epi64(s4, s4));
+        s4 = _mm_add_epi32(s4, _mm_shuffle_epi32(s4, 1));
+        job.mean_ok[x] = MeanCostPasses(best, D, static_cast<uint32_t>(_mm_cvtsi128_si32(s4)),
+                                        job.mean_cost_ratio);
+      }
     }
     if (job.lr) {
       // M_x[j] = min(M_{x-1}[j + 1], A_x[j]); ties keep the older, lower d.

@@ -112,6 +112,7 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
   const __m512i inf = _mm512_set1_epi16(static_cast<short>(kInfeasibleCost));
   const __m512i none = _mm512_set1_epi16(-1);
   const __m512i two = _mm512_set1_epi16(2);  // exclusion half-width + 1
+  const __m512i ones = _mm512_set1_epi16(1);
   alignas(64) uint16_t lanes[32];
   for (int i = 0; i < 32; ++i) lanes[i] = static_cast<uint16_t>(i);
   const __m512i lane = _mm512_load_si512(lanes);
@@ -161,6 +162,14 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
       }
       job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
       job.best_cost[x] = best;
+      if (job.mean_cost) {
+        // Every lane is feasible here, and costs are below 0x8000, so vpmaddwd's signed
+        // pair sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
+        __m512i sum = _mm512_madd_epi16(Am[0], ones);
+        for (int g = 1; g < N; ++g) sum = _mm512_add_epi32(sum, _mm512_madd_epi16(Am[g], ones));
+        job.mean_ok[x] = MeanCostPasses(best, D, static_cast<uint32_t>(_mm512_reduce_add_epi32(sum)),
+                                        job.mean_cost_ratio);
+      }
     }
     if (job.lr) {
       // M_x[j] = min(M_{x-1}[j + 1], A_x[j]); ties keep the older, lower d.

@@ -97,8 +97,15 @@ inline float FinishPixel(const RowJob& job, int x) {
   return ok ? static_cast<float>(d) + offset : kInvalidDisparity;
 }
 
-// The mean-cost test of a cost curve a[0, D) whose least cost is best: best <= ratio x the
-// mean over the feasible lanes (those below kInfeasibleCost), as best x n <= ratio x sum.
+// The mean-cost test of a curve of n feasible lanes summing to sum, whose least cost is
+// best: best <= ratio x sum / n, as best x n <= ratio x sum (no division).
+inline bool MeanCostPasses(uint16_t best, uint32_t n, uint32_t sum, double ratio) {
+  return static_cast<double>(best) * n <= ratio * sum;
+}
+
+// The mean-cost test of a cost curve a[0, D) whose least cost is best, over its feasible
+// lanes (those below kInfeasibleCost): for the border columns, whose curves have
+// infeasible lanes. The kernels' winner passes fold it into their search for the rest.
 inline bool MeanCostOk(const uint16_t* a, int D, uint16_t best, double ratio) {
   uint32_t sum = 0, n = 0;
   for (int j = 0; j < D; ++j) {
@@ -106,14 +113,14 @@ inline bool MeanCostOk(const uint16_t* a, int D, uint16_t best, double ratio) {
     sum += feasible ? a[j] : 0u;
     n += feasible;
   }
-  return static_cast<double>(best) * n <= ratio * sum;
+  return MeanCostPasses(best, n, sum, ratio);
 }
 
 // Raw Hamming costs of census row yy for columns [x_begin - r, x_end + r], added to
 // the column sums while the ring slot's previous row (yy - n_h) is subtracted.
 void AddCostRowScalar(const RowJob& job, int yy);
 // Left winners (lowest d among equal minima), their neighbours' and second-best
-// costs, and right winners, from the column sums of the current row.
+// costs, the mean-cost test, and right winners, from the column sums of the current row.
 void WinnersScalar(const RowJob& job);
 // Texture, uniqueness and left-right checks, then the sub-pixel fit; writes
 // columns [x_out, x_end] of job.out.

@@ -137,6 +137,11 @@ SAA_SCALAR_CLONES void WinnersScalar(const RowJob& job) {
     const int jbest = top;
     job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
     job.best_cost[x] = best;
+    if (job.mean_cost) {  // every lane is feasible here
+      uint32_t sum = 0;
+      for (int j = 0; j < D; ++j) sum += a[j];
+      job.mean_ok[x] = MeanCostPasses(best, D, sum, job.mean_cost_ratio);
+    }
     job.cost_minus[x] = jbest + 1 < D ? a[jbest + 1] : kInfeasibleCost;
     job.cost_plus[x] = jbest >= 1 ? a[jbest - 1] : kInfeasibleCost;
     if (job.unique) {
