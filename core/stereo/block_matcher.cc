@@ -23,18 +23,7 @@
 namespace saa::stereo {
 namespace {
 
-using internal::MeanCostOk;
 using internal::RowJob;
-
-// The shared post-processing below is integer code (and FinishPixel's float
-// divisions, no multiply-adds), so clones for wider vectors give identical
-// results; the program picks the clone when it loads.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define SAA_SHARED_CLONES \
-  __attribute__((target_clones("arch=x86-64-v3", "arch=x86-64-v2", "default")))
-#else
-#define SAA_SHARED_CLONES
-#endif
 
 void CheckImages(const cv::Mat& left, const cv::Mat& right, int min_w, int min_h) {
   if (left.empty() || right.empty()) throw std::invalid_argument("CensusMatcher: empty image");
@@ -66,55 +55,14 @@ void Basin(const uint16_t* a, int D, int jbest, int& lo, int& hi) {
 
 // The uniqueness test on the cost curve's shape (MatcherParams::uniqueness_basin):
 // the rival is the least cost outside the winner's basin. Shared by every kernel
-// path, from the stored row costs.
+// path, from the stored row costs (infeasible border lanes end no basin and are no rival).
 void BasinUniqueness(const RowJob& job) {
   const int D = job.num_disparities;
-  for (int x = job.x_out; x <= job.x_end; ++x) {
+  for (int x = job.x_win; x <= job.x_end; ++x) {
     const uint16_t* a = job.row_costs + static_cast<size_t>(x) * D;
     int lo, hi;
     Basin(a, D, D - 1 - job.best_d[x], lo, hi);
     job.unique_ok[x] = UniqueOutside(a, D, lo, hi, job.unique_factor, job.best_cost[x]);
-  }
-}
-
-// MatcherParams::border_reduced_range: winners of columns [m, x_out) over their
-// feasible lanes (d <= x - m), from the stored row costs, then the usual checks
-// (FinishPixel); a winner at the limit d = x - m is rejected. Shared by every
-// kernel path.
-SAA_SHARED_CLONES void BorderRow(const RowJob& job, bool basin) {
-  const int D = job.num_disparities;
-  for (int x = job.margin; x < job.x_out; ++x) {
-    const uint16_t* a = job.row_costs + static_cast<size_t>(x) * D;
-    const int j_first = D - 1 - (x - job.margin);  // lowest feasible lane (d = x - m)
-    // Infeasible lanes hold kInfeasibleCost, above any cost, and d = 0 is always
-    // feasible: reductions over all lanes (branch-free, so they vectorise).
-    uint16_t best = kInfeasibleCost;
-    for (int j = 0; j < D; ++j) best = std::min(best, a[j]);
-    int16_t top = -1;  // highest lane at the minimum: lowest d
-    for (int j = 0; j < D; ++j)
-      top = std::max(top, a[j] == best ? static_cast<int16_t>(j) : static_cast<int16_t>(-1));
-    const int jbest = top;
-    job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
-    job.best_cost[x] = best;
-    job.cost_minus[x] = jbest + 1 < D ? a[jbest + 1] : kInfeasibleCost;
-    job.cost_plus[x] = jbest >= 1 ? a[jbest - 1] : kInfeasibleCost;
-    if (job.unique && basin) {
-      int lo, hi;
-      Basin(a, D, jbest, lo, hi);
-      job.unique_ok[x] = UniqueOutside(a, D, lo, hi, job.unique_factor, best);
-    } else if (job.unique) {
-      // As the kernels: no lane outside jbest-1 .. jbest+1 at or under
-      // floor(f * best) (infeasible lanes are above it), counted branch-free.
-      const double limit = std::floor(job.unique_factor * best);
-      const uint16_t thr = static_cast<uint16_t>(std::min(limit, kInfeasibleCost - 1.0));
-      int16_t under = 0;
-      for (int j = 0; j < D; ++j) under = static_cast<int16_t>(under + (a[j] <= thr));
-      const int inside =
-          1 + (jbest + 1 < D && a[jbest + 1] <= thr) + (jbest >= 1 && a[jbest - 1] <= thr);
-      job.unique_ok[x] = under == inside;
-    }
-    if (job.mean_cost) job.mean_ok[x] = MeanCostOk(a, D, best, job.mean_cost_ratio);
-    job.out[x] = jbest == j_first ? kInvalidDisparity : FinishPixel(job, x);
   }
 }
 
@@ -237,6 +185,7 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
   job.radius = r;
   job.margin = m;
   job.x_out = m + D - 1;
+  job.x_win = p.border_reduced_range ? m : job.x_out;
   // Right winners need left columns from m on; otherwise only from the first
   // column with the whole disparity range.
   job.lr = p.lr_check || debug_costs != nullptr || p.border_reduced_range;
@@ -329,10 +278,8 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
     if (p.uniqueness_check && p.uniqueness_basin) BasinUniqueness(job);
     job.out = disparity->ptr<float>(y);
     finish(job);
-    if (p.border_reduced_range) BorderRow(job, p.uniqueness_basin);
     if (p.fill_max_gap_px > 0)
-      FillRow(job.out, p.border_reduced_range ? m : job.x_out, job.x_end, p.fill_max_gap_px,
-              static_cast<float>(p.fill_max_step_px));
+      FillRow(job.out, job.x_win, job.x_end, p.fill_max_gap_px, static_cast<float>(p.fill_max_step_px));
   }
   times_.match_ms = t1.ms();
 }

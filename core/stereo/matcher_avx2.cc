@@ -147,7 +147,7 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
       for (int g = 0; g < N; ++g) Am[g] = A[g];
     }
     for (int g = 0; g < N; ++g) Store(job.row_costs + static_cast<size_t>(x) * D + 16 * g, Am[g]);
-    if (x >= job.x_out) {
+    if (x >= job.x_win) {
       const uint16_t best = MinLane<N>(Am);
       const __m256i bvec = _mm256_set1_epi16(static_cast<short>(best));
       // Highest lane equal to the minimum = lowest d; two mask bits per lane,
@@ -166,15 +166,14 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
       job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
       job.best_cost[x] = best;
       if (job.mean_cost) {
-        // Every lane is feasible here, and costs are below 0x8000, so vpmaddwd's signed
-        // pair sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
+        // Costs (kInfeasibleCost included) are below 0x8000, so vpmaddwd's signed pair
+        // sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
         __m256i sum = _mm256_madd_epi16(Am[0], ones);
         for (int g = 1; g < N; ++g) sum = _mm256_add_epi32(sum, _mm256_madd_epi16(Am[g], ones));
         __m128i s4 = _mm_add_epi32(_mm256_castsi256_si128(sum), _mm256_extracti128_si256(sum, 1));
         s4 = _mm_add_epi32(s4, _mm_unpackhi_epi64(s4, s4));
         s4 = _mm_add_epi32(s4, _mm_shuffle_epi32(s4, 1));
-        job.mean_ok[x] = MeanCostPasses(best, D, static_cast<uint32_t>(_mm_cvtsi128_si32(s4)),
-                                        job.mean_cost_ratio);
+        job.mean_ok[x] = MeanCostOfColumn(job, x, best, static_cast<uint32_t>(_mm_cvtsi128_si32(s4)));
       }
     }
     if (job.lr) {
@@ -195,7 +194,7 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
   }
   // Second pass, from the stored costs: neighbours of the winner and the
   // second-best cost (columns independent, so their reductions overlap).
-  for (int x = job.x_out; x <= job.x_end; ++x) {
+  for (int x = job.x_win; x <= job.x_end; ++x) {
     const uint16_t* a = job.row_costs + static_cast<size_t>(x) * D;
     const int jbest = D - 1 - job.best_d[x];
     job.cost_minus[x] = jbest + 1 < D ? a[jbest + 1] : kInfeasibleCost;
@@ -204,7 +203,8 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
       // For an integer cost, second > f * best <=> no lane outside jbest-1 ..
       // jbest+1 costs <= floor(f * best) = thr. Costs are below 0x8000, so a
       // signed compare with thr + 1 tests it; the lanes at or under thr are
-      // counted, and those inside the excluded three taken off.
+      // counted, and those inside the excluded three taken off. Infeasible lanes
+      // (border columns) are above thr.
       const double limit = std::floor(job.unique_factor * job.best_cost[x]);
       const int thr = static_cast<int>(std::min(limit, kInfeasibleCost - 1.0));
       const __m256i thr1 = _mm256_set1_epi16(static_cast<short>(thr + 1));
@@ -285,7 +285,7 @@ SAA_AVX2 void FinishRowAvx2(const RowJob& job) {
   const __m256 invalid = _mm256_set1_ps(kInvalidDisparity);
   const __m256i min_sum = _mm256_set1_epi32(job.texture_min_sum - 1);  // sum > min - 1
   const __m256i max_diff = _mm256_set1_epi32(job.lr_max_diff + 1);     // |diff| < max + 1
-  int x = job.x_out;
+  int x = job.x_win;
   for (; x + 7 <= job.x_end; x += 8) {
     const auto load8x16 = [](const void* p) {
       return _mm_loadu_si128(static_cast<const __m128i*>(p));
@@ -310,9 +310,15 @@ SAA_AVX2 void FinishRowAvx2(const RowJob& job) {
           _mm_loadl_epi64(reinterpret_cast<const __m128i*>(job.mean_ok + x)));
       ok = _mm256_andnot_si256(_mm256_cmpeq_epi32(u, zero), ok);
     }
+    const __m256i xs = _mm256_add_epi32(_mm256_set1_epi32(x), iota);
+    if (x < job.x_out) {  // border winners at the limit d = x - m
+      const __m256i border = _mm256_cmpgt_epi32(_mm256_set1_epi32(job.x_out), xs);
+      const __m256i limit = _mm256_cmpeq_epi32(d, _mm256_sub_epi32(xs, _mm256_set1_epi32(job.margin)));
+      ok = _mm256_andnot_si256(_mm256_and_si256(border, limit), ok);
+    }
     if (job.lr_check) {
       // right_d[x - d] as 32 bits at 2-byte steps, sign-extended from the low half.
-      const __m256i at = _mm256_sub_epi32(_mm256_add_epi32(_mm256_set1_epi32(x), iota), d);
+      const __m256i at = _mm256_sub_epi32(xs, d);
       __m256i dr = _mm256_i32gather_epi32(reinterpret_cast<const int*>(job.right_d), at, 2);
       dr = _mm256_srai_epi32(_mm256_slli_epi32(dr, 16), 16);
       ok = _mm256_andnot_si256(_mm256_cmpgt_epi32(zero, dr), ok);  // dr >= 0

@@ -88,6 +88,15 @@ SAA_AVX512 inline uint16_t MinLane(const __m512i* v) {
   return static_cast<uint16_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(m128)) & 0xFFFF);
 }
 
+// Sum of the 16 32-bit lanes of v (_mm512_reduce_add_epi32 trips the warning above).
+SAA_AVX512 inline uint32_t SumLanes32(__m512i v) {
+  const __m256i s256 = _mm256_add_epi32(Lo256(v), Hi256(v));
+  __m128i s = _mm_add_epi32(_mm256_castsi256_si128(s256), _mm256_extracti128_si256(s256, 1));
+  s = _mm_add_epi32(s, _mm_unpackhi_epi64(s, s));
+  s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 1));
+  return static_cast<uint32_t>(_mm_cvtsi128_si32(s));
+}
+
 // Lane j of the 32 * N lanes of v, moved in registers: reading it back from a
 // just-stored array stalls on store forwarding.
 template <int N>
@@ -146,7 +155,7 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
     }
     for (int g = 0; g < N; ++g)
       _mm512_storeu_si512(job.row_costs + static_cast<size_t>(x) * D + 32 * g, Am[g]);
-    if (x >= job.x_out) {
+    if (x >= job.x_win) {
       const uint16_t best = MinLane<N>(Am);
       const __m512i bvec = _mm512_set1_epi16(static_cast<short>(best));
       // Highest lane equal to the minimum = lowest d; 64 lanes per step, so for
@@ -163,12 +172,11 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
       job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
       job.best_cost[x] = best;
       if (job.mean_cost) {
-        // Every lane is feasible here, and costs are below 0x8000, so vpmaddwd's signed
-        // pair sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
+        // Costs (kInfeasibleCost included) are below 0x8000, so vpmaddwd's signed pair
+        // sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
         __m512i sum = _mm512_madd_epi16(Am[0], ones);
         for (int g = 1; g < N; ++g) sum = _mm512_add_epi32(sum, _mm512_madd_epi16(Am[g], ones));
-        job.mean_ok[x] = MeanCostPasses(best, D, static_cast<uint32_t>(_mm512_reduce_add_epi32(sum)),
-                                        job.mean_cost_ratio);
+        job.mean_ok[x] = MeanCostOfColumn(job, x, best, SumLanes32(sum));
       }
     }
     if (job.lr) {
@@ -191,7 +199,7 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
   // Second pass, from the stored costs: neighbours of the winner and the
   // second-best cost. Apart from the running sum above, columns are independent
   // here, so the out-of-order core overlaps their long reduction chains.
-  for (int x = job.x_out; x <= job.x_end; ++x) {
+  for (int x = job.x_win; x <= job.x_end; ++x) {
     __m512i Am[N];
     for (int g = 0; g < N; ++g)
       Am[g] = _mm512_loadu_si512(job.row_costs + static_cast<size_t>(x) * D + 32 * g);
@@ -201,7 +209,7 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
     if (job.unique) {
       // For an integer cost, second > f * best <=> no lane outside jbest-1 ..
       // jbest+1 costs <= floor(f * best): a compare, no second reduction. The
-      // cap keeps infeasible lanes out (none exist for x >= x_out).
+      // cap keeps infeasible lanes (border columns) out.
       const double limit = std::floor(job.unique_factor * job.best_cost[x]);
       const __m512i thr =
           _mm512_set1_epi16(static_cast<short>(std::min(limit, kInfeasibleCost - 1.0)));
@@ -235,7 +243,8 @@ SAA_AVX512 void FinishRowAvx512(const RowJob& job) {
   constexpr __mmask16 kAll = 0xFFFF;
   const __m512i none = _mm512_set1_epi32(kInfeasibleCost);
   const __m512 invalid = _mm512_set1_ps(kInvalidDisparity);
-  for (int x = job.x_out; x <= job.x_end; x += 16) {
+  const __m512i iota = _mm512_load_si512(kIota32);
+  for (int x = job.x_win; x <= job.x_end; x += 16) {
     const __mmask16 lanes =
         static_cast<__mmask16>(job.x_end - x >= 15 ? 0xFFFF : (1u << (job.x_end - x + 1)) - 1);
     const __m512i d =
@@ -261,10 +270,13 @@ SAA_AVX512 void FinishRowAvx512(const RowJob& job) {
       ok &= _mm512_test_epi32_mask(
           _mm512_maskz_cvtepu8_epi32(kAll, _mm_maskz_loadu_epi8(lanes, job.mean_ok + x)),
           _mm512_set1_epi32(0xFF));
+    const __m512i xs = _mm512_add_epi32(_mm512_set1_epi32(x), iota);
+    if (x < job.x_out)  // border winners at the limit d = x - m
+      ok &= ~(_mm512_cmplt_epi32_mask(xs, _mm512_set1_epi32(job.x_out)) &
+              _mm512_cmpeq_epi32_mask(d, _mm512_sub_epi32(xs, _mm512_set1_epi32(job.margin))));
     if (job.lr_check) {
       // right_d[x - d], read as 32 bits at 2-byte steps and sign-extended.
-      const __m512i at =
-          _mm512_sub_epi32(_mm512_add_epi32(_mm512_set1_epi32(x), _mm512_load_si512(kIota32)), d);
+      const __m512i at = _mm512_sub_epi32(xs, d);
       __m512i dr = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), lanes, at, job.right_d, 2);
       dr = _mm512_maskz_srai_epi32(kAll, _mm512_maskz_slli_epi32(kAll, dr, 16), 16);
       ok &= _mm512_cmpge_epi32_mask(dr, _mm512_setzero_si512());

@@ -24,7 +24,10 @@ struct RowJob {
   int margin = 0;                   // m = n_c/2 + n_h/2 [px]
   int x_begin = 0;                  // first column with aggregated costs
   int x_end = 0;                    // last column with aggregated costs
-  int x_out = 0;                    // first column with a left winner, m + D - 1
+  int x_out = 0;                    // first column with the whole disparity range, m + D - 1
+  // First column with a left winner: x_out, or m with MatcherParams::border_reduced_range,
+  // whose columns [m, x_out) search their feasible lanes (d <= x - m) only.
+  int x_win = 0;
   bool lr = false;                  // compute right winners
   bool unique = false;              // run the uniqueness test
   double unique_factor = 1;         // 1 + uniqueness_ratio
@@ -79,6 +82,8 @@ inline float FinishPixel(const RowJob& job, int x) {
     ok &= job.texture_prefix[x + r + 1] - job.texture_prefix[x - r] >= job.texture_min_sum;
   if (job.unique) ok &= job.unique_ok[x] != 0;
   if (job.mean_cost) ok &= job.mean_ok[x] != 0;
+  // A border winner at the limit of its range: the cost may fall beyond it.
+  if (x < job.x_out) ok &= d != x - job.margin;
   if (job.lr_check) {
     const int dr = job.right_d[x - d];
     ok &= dr >= 0 && (d - dr <= job.lr_max_diff && dr - d <= job.lr_max_diff);
@@ -103,17 +108,15 @@ inline bool MeanCostPasses(uint16_t best, uint32_t n, uint32_t sum, double ratio
   return static_cast<double>(best) * n <= ratio * sum;
 }
 
-// The mean-cost test of a cost curve a[0, D) whose least cost is best, over its feasible
-// lanes (those below kInfeasibleCost): for the border columns, whose curves have
-// infeasible lanes. The kernels' winner passes fold it into their search for the rest.
-inline bool MeanCostOk(const uint16_t* a, int D, uint16_t best, double ratio) {
-  uint32_t sum = 0, n = 0;
-  for (int j = 0; j < D; ++j) {
-    const bool feasible = a[j] != kInfeasibleCost;
-    sum += feasible ? a[j] : 0u;
-    n += feasible;
-  }
-  return MeanCostPasses(best, n, sum, ratio);
+// The mean-cost test of column x from sum_all, the sum over all D lanes of its masked
+// curve: lanes j < D - 1 - (x - m) are infeasible (d > x - m) and hold kInfeasibleCost,
+// which no feasible cost reaches, so they are taken off exactly.
+inline bool MeanCostOfColumn(const RowJob& job, int x, uint16_t best, uint32_t sum_all) {
+  const int D = job.num_disparities;
+  const int infeasible = x < job.x_out ? D - 1 - (x - job.margin) : 0;
+  return MeanCostPasses(best, static_cast<uint32_t>(D - infeasible),
+                        sum_all - static_cast<uint32_t>(infeasible) * kInfeasibleCost,
+                        job.mean_cost_ratio);
 }
 
 // Raw Hamming costs of census row yy for columns [x_begin - r, x_end + r], added to
@@ -122,8 +125,8 @@ void AddCostRowScalar(const RowJob& job, int yy);
 // Left winners (lowest d among equal minima), their neighbours' and second-best
 // costs, the mean-cost test, and right winners, from the column sums of the current row.
 void WinnersScalar(const RowJob& job);
-// Texture, uniqueness and left-right checks, then the sub-pixel fit; writes
-// columns [x_out, x_end] of job.out.
+// Texture, uniqueness, mean-cost and left-right checks, then the sub-pixel fit;
+// writes columns [x_win, x_end] of job.out.
 void FinishRowScalar(const RowJob& job);
 
 #if defined(__x86_64__)

@@ -129,7 +129,7 @@ SAA_SCALAR_CLONES void WinnersScalar(const RowJob& job) {
         best = std::min(best, v);
       }
     }
-    if (x < job.x_out) continue;
+    if (x < job.x_win) continue;
     // Reductions in 16-bit lanes, without branches, so that they vectorise.
     int16_t top = -1;  // highest lane at the minimum: lowest d
     for (int j = 0; j < D; ++j)
@@ -137,10 +137,10 @@ SAA_SCALAR_CLONES void WinnersScalar(const RowJob& job) {
     const int jbest = top;
     job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
     job.best_cost[x] = best;
-    if (job.mean_cost) {  // every lane is feasible here
-      uint32_t sum = 0;
+    if (job.mean_cost) {
+      uint32_t sum = 0;  // infeasible lanes included: MeanCostOfColumn takes them off
       for (int j = 0; j < D; ++j) sum += a[j];
-      job.mean_ok[x] = MeanCostPasses(best, D, sum, job.mean_cost_ratio);
+      job.mean_ok[x] = MeanCostOfColumn(job, x, best, sum);
     }
     job.cost_minus[x] = jbest + 1 < D ? a[jbest + 1] : kInfeasibleCost;
     job.cost_plus[x] = jbest >= 1 ? a[jbest - 1] : kInfeasibleCost;
@@ -165,7 +165,7 @@ SAA_SCALAR_CLONES void WinnersScalar(const RowJob& job) {
 // Branch-free per pixel: the accept decisions are data-dependent and would
 // mispredict.
 SAA_SCALAR_CLONES void FinishRowScalar(const RowJob& job) {
-  for (int x = job.x_out; x <= job.x_end; ++x) job.out[x] = FinishPixel(job, x);
+  for (int x = job.x_win; x <= job.x_end; ++x) job.out[x] = FinishPixel(job, x);
 }
 
 }  // namespace saa::stereo::internal
