@@ -25,7 +25,10 @@ SAA_AVX2 inline void Store(void* p, __m256i v) { _mm256_storeu_si256(static_cast
 
 // AddCostRowScalar for D = 64 K and Q 16-bit code words: 4K registers of 16 lanes.
 template <int K, int Q>
-SAA_AVX2 void AddCostRowAvx2K(const RowJob& job, int yy) {
+SAA_AVX2 void AddCostRowAvx2K(const RowJob& job_ref, int yy) {
+  // A copy the stores cannot alias (they are bytes and words, which may alias anything):
+  // through the reference, the compiler reloads the job's fields after every store.
+  const RowJob job = job_ref;
   constexpr int D = 64 * K;
   constexpr int N = 4 * K;  // registers of 16 x uint16
   const int planes = job.left->num_planes;
@@ -110,7 +113,8 @@ SAA_AVX2 inline uint16_t MinLane(const __m256i* v) {
 // WinnersScalar with the aggregated costs of column x in 4K registers, and the
 // right winners as a vector of running minima shifted by one lane per column.
 template <int K>
-SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
+SAA_AVX2 void WinnersAvx2K(const RowJob& job_ref) {
+  const RowJob job = job_ref;  // a copy the stores cannot alias (see AddCostRowAvx2K)
   constexpr int D = 64 * K;
   constexpr int N = 4 * K;  // registers of 16 x uint16
   const int r = job.radius;
@@ -277,7 +281,8 @@ void WinnersAvx2(const RowJob& job) {
 // FinishRowScalar, 8 pixels at a time with the same integer and float
 // operations, so the results are bit-identical; the last partial block by
 // FinishPixel itself.
-SAA_AVX2 void FinishRowAvx2(const RowJob& job) {
+SAA_AVX2 void FinishRowAvx2(const RowJob& job_ref) {
+  const RowJob job = job_ref;  // a copy the stores cannot alias (see AddCostRowAvx2K)
   const int r = job.radius;
   const __m256i none = _mm256_set1_epi32(kInfeasibleCost);
   const __m256i zero = _mm256_setzero_si256();

@@ -25,6 +25,36 @@ alignas(64) constexpr int32_t kIota32[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 1
 SAA_AVX512 inline __m256i Lo256(__m512i v) { return _mm512_maskz_extracti64x4_epi64(0xFF, v, 0); }
 SAA_AVX512 inline __m256i Hi256(__m512i v) { return _mm512_maskz_extracti64x4_epi64(0xFF, v, 1); }
 
+// The column loop of AddCostRowAvx512K, the old row's subtraction (kOld) decided per
+// row. The pointers come as arguments: read through the job, the compiler reloads
+// them after every store (they might alias).
+template <int K, int Q, bool kOld>
+SAA_AVX512 void CostColumnsAvx512(const uint32_t* left_splat, const uint16_t* right_words,
+                                  uint16_t* col_sums, uint16_t* slot, int c0, int c1, int ws) {
+  constexpr int D = 64 * K;
+  constexpr int N = 2 * K;  // registers of 32 x uint16
+  for (int c = c0; c <= c1; ++c) {
+    __m512i acc[N];
+    for (int g = 0; g < N; ++g) acc[g] = _mm512_setzero_si512();
+    for (int q = 0; q < Q; ++q) {
+      const __m512i l =
+          _mm512_set1_epi32(static_cast<int>(left_splat[static_cast<size_t>(q) * ws + (c - c0)]));
+      const uint16_t* rq = right_words + static_cast<size_t>(q) * ws + (c - c0);
+      for (int g = 0; g < N; ++g)
+        acc[g] = _mm512_add_epi16(
+            acc[g], _mm512_popcnt_epi16(_mm512_xor_si512(l, _mm512_loadu_si512(rq + 32 * g))));
+    }
+    uint16_t* s = slot + static_cast<size_t>(c) * D;
+    uint16_t* cs = col_sums + static_cast<size_t>(c) * D;
+    for (int g = 0; g < N; ++g) {
+      const __m512i old = kOld ? _mm512_loadu_si512(s + 32 * g) : _mm512_setzero_si512();
+      _mm512_storeu_si512(s + 32 * g, acc[g]);
+      _mm512_storeu_si512(cs + 32 * g, _mm512_add_epi16(_mm512_loadu_si512(cs + 32 * g),
+                                                        _mm512_sub_epi16(acc[g], old)));
+    }
+  }
+}
+
 // AVX-512 AddCostRowScalar. Two code bytes make one 16-bit word, so one
 // vpopcntw (BITALG) counts 16 bits of 32 disparities and the sums need no
 // widening; the left word is splatted to 32 bits so the broadcast folds into
@@ -32,7 +62,6 @@ SAA_AVX512 inline __m256i Hi256(__m512i v) { return _mm512_maskz_extracti64x4_ep
 template <int K, int Q>
 SAA_AVX512 void AddCostRowAvx512K(const RowJob& job, int yy) {
   constexpr int D = 64 * K;
-  constexpr int N = 2 * K;  // registers of 32 x uint16
   constexpr int words = Q;  // 16-bit words per census code
   const int planes = job.left->num_planes;
   const int c0 = job.x_begin - job.radius;
@@ -55,26 +84,10 @@ SAA_AVX512 void AddCostRowAvx512K(const RowJob& job, int yy) {
   }
   uint16_t* slot = RingSlot(job, yy);
   const bool has_old = yy - job.ring_rows >= job.first_row;  // else the slot is stale
-  for (int c = c0; c <= c1; ++c) {
-    __m512i acc[N];
-    for (int g = 0; g < N; ++g) acc[g] = _mm512_setzero_si512();
-    for (int q = 0; q < words; ++q) {
-      const __m512i l = _mm512_set1_epi32(
-          static_cast<int>(job.left_splat[static_cast<size_t>(q) * ws + (c - c0)]));
-      const uint16_t* rq = job.right_words + static_cast<size_t>(q) * ws + (c - c0);
-      for (int g = 0; g < N; ++g)
-        acc[g] = _mm512_add_epi16(
-            acc[g], _mm512_popcnt_epi16(_mm512_xor_si512(l, _mm512_loadu_si512(rq + 32 * g))));
-    }
-    uint16_t* s = slot + static_cast<size_t>(c) * D;
-    uint16_t* cs = job.col_sums + static_cast<size_t>(c) * D;
-    for (int g = 0; g < N; ++g) {
-      const __m512i old = has_old ? _mm512_loadu_si512(s + 32 * g) : _mm512_setzero_si512();
-      _mm512_storeu_si512(s + 32 * g, acc[g]);
-      _mm512_storeu_si512(cs + 32 * g, _mm512_add_epi16(_mm512_loadu_si512(cs + 32 * g),
-                                                        _mm512_sub_epi16(acc[g], old)));
-    }
-  }
+  if (has_old)
+    CostColumnsAvx512<K, Q, true>(job.left_splat, job.right_words, job.col_sums, slot, c0, c1, ws);
+  else
+    CostColumnsAvx512<K, Q, false>(job.left_splat, job.right_words, job.col_sums, slot, c0, c1, ws);
 }
 
 // Minimum over the 32 * N unsigned 16-bit lanes of v.
@@ -112,7 +125,10 @@ SAA_AVX512 inline uint16_t LaneOf(const __m512i* v, int j) {
 
 // AVX-512 WinnersScalar: the aggregated costs of column x live in 2K registers.
 template <int K>
-SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
+SAA_AVX512 void WinnersAvx512K(const RowJob& job_ref) {
+  // A copy the stores cannot alias (they are bytes and words, which may alias anything):
+  // through the reference, the compiler reloads the job's fields after every store.
+  const RowJob job = job_ref;
   constexpr int D = 64 * K;
   constexpr int N = 2 * K;  // registers of 32 x uint16
   const int r = job.radius;
@@ -237,7 +253,8 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
 
 // AVX-512 FinishRowScalar, 16 pixels at a time with the same integer and
 // float operations, so the results are bit-identical.
-SAA_AVX512 void FinishRowAvx512(const RowJob& job) {
+SAA_AVX512 void FinishRowAvx512(const RowJob& job_ref) {
+  const RowJob job = job_ref;  // a copy the stores cannot alias (see WinnersAvx512K)
   const int r = job.radius;
   // All lanes: the zero-masked intrinsics avoid GCC 12's false -Wmaybe-uninitialized.
   constexpr __mmask16 kAll = 0xFFFF;
