@@ -16,20 +16,26 @@ namespace {
 // every object, or none.
 std::optional<Eigen::Vector3d> SearchAtRadius(std::span<const Eigen::Vector3d> objects_G,
                                               const Eigen::Vector3d& waypoint_G, double r,
-                                              double h, double floor_z_G) {
+                                              double h, double floor_z_G, AvoidWorkspace& work) {
   // Only objects with |O| <= 2r can come within r of a candidate (|V| <= r).
-  std::vector<Eigen::Vector3d> near;
+  std::vector<Eigen::Vector3d>& near = work.near;
+  near.clear();
   for (const Eigen::Vector3d& o : objects_G) {
     if (o.norm() <= 2 * r) near.push_back(o);
   }
-  const std::vector<Eigen::Vector3d> lattice = SearchLattice(r, h);
+  std::vector<Eigen::Vector3d>& lattice = work.lattice;
+  SearchLattice(r, h, lattice);
   // Candidates by (|W - V|^2, |V|^2, lattice order), then the first clear one wins.
-  std::vector<double> to_w2(lattice.size()), from_v2(lattice.size());
+  std::vector<double>& to_w2 = work.to_w2;
+  std::vector<double>& from_v2 = work.from_v2;
+  to_w2.resize(lattice.size());
+  from_v2.resize(lattice.size());
   for (std::size_t c = 0; c < lattice.size(); ++c) {
     to_w2[c] = (waypoint_G - lattice[c]).squaredNorm();
     from_v2[c] = lattice[c].squaredNorm();
   }
-  std::vector<int> order(lattice.size());
+  std::vector<int>& order = work.order;
+  order.resize(lattice.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     return std::tie(to_w2[a], from_v2[a], a) < std::tie(to_w2[b], from_v2[b], b);
@@ -47,12 +53,18 @@ std::optional<Eigen::Vector3d> SearchAtRadius(std::span<const Eigen::Vector3d> o
 
 }  // namespace
 
-std::vector<int> FindThreats(std::span<const Eigen::Vector3d> probable_objects_G,
-                             double bubble_radius_m) {
-  std::vector<int> threats;
+void FindThreats(std::span<const Eigen::Vector3d> probable_objects_G, double bubble_radius_m,
+                 std::vector<int>& threats) {
+  threats.clear();
   for (std::size_t i = 0; i < probable_objects_G.size(); ++i) {
     if (probable_objects_G[i].norm() <= bubble_radius_m) threats.push_back(static_cast<int>(i));
   }
+}
+
+std::vector<int> FindThreats(std::span<const Eigen::Vector3d> probable_objects_G,
+                             double bubble_radius_m) {
+  std::vector<int> threats;
+  FindThreats(probable_objects_G, bubble_radius_m, threats);
   return threats;
 }
 
@@ -77,8 +89,14 @@ int64_t SearchLatticeSize(double radius_m, double spacing_m) {
 }
 
 std::vector<Eigen::Vector3d> SearchLattice(double radius_m, double spacing_m) {
-  (void)SearchLatticeSize(radius_m, spacing_m);  // throws beyond the budget
   std::vector<Eigen::Vector3d> lattice;
+  SearchLattice(radius_m, spacing_m, lattice);
+  return lattice;
+}
+
+void SearchLattice(double radius_m, double spacing_m, std::vector<Eigen::Vector3d>& lattice) {
+  (void)SearchLatticeSize(radius_m, spacing_m);  // throws beyond the budget
+  lattice.clear();
   const double r_units = radius_m / spacing_m;
   const double r2_units = r_units * r_units + 1e-9;
   const int64_t m = static_cast<int64_t>(std::floor(r_units + 1e-9));
@@ -90,11 +108,18 @@ std::vector<Eigen::Vector3d> SearchLattice(double radius_m, double spacing_m) {
       }
     }
   }
-  return lattice;
 }
 
 AvoidDecision DecideAvoid(std::span<const Eigen::Vector3d> probable_objects_G,
                           const Eigen::Vector3d& waypoint_G, const AvoidParams& params) {
+  AvoidDecision out;
+  AvoidWorkspace work;
+  DecideAvoid(probable_objects_G, waypoint_G, params, out, work);
+  return out;
+}
+
+void DecideAvoid(std::span<const Eigen::Vector3d> probable_objects_G, const Eigen::Vector3d& waypoint_G,
+                 const AvoidParams& params, AvoidDecision& out, AvoidWorkspace& work) {
   if (!(params.bubble_radius_m > 0) || !(params.lattice_spacing_m > 0) ||
       !(params.min_radius_m > 0)) {
     throw std::invalid_argument(
@@ -105,20 +130,22 @@ AvoidDecision DecideAvoid(std::span<const Eigen::Vector3d> probable_objects_G,
                    [](const Eigen::Vector3d& o) { return o.allFinite(); })) {
     throw std::invalid_argument("avoid: the waypoint and every object must be finite");
   }
-  AvoidDecision out;
-  out.threats = FindThreats(probable_objects_G, params.bubble_radius_m);
+  out.kind = AvoidKind::kContinue;
+  out.search_case = 0;
+  FindThreats(probable_objects_G, params.bubble_radius_m, out.threats);
   out.radius_m = params.bubble_radius_m;
   if (out.threats.empty()) {  // step 19
     out.setpoint_G = waypoint_G;
-    return out;
+    return;
   }
   const double h = params.lattice_spacing_m;
   out.kind = AvoidKind::kAvoid;
   out.search_case = 1;
   // Step 11 (case 1, eq. 7).
-  if (const auto v = SearchAtRadius(probable_objects_G, waypoint_G, params.bubble_radius_m, h, params.floor_z_G)) {
+  if (const auto v =
+          SearchAtRadius(probable_objects_G, waypoint_G, params.bubble_radius_m, h, params.floor_z_G, work)) {
     out.setpoint_G = *v;
-    return out;
+    return;
   }
   out.search_case = 2;
   double r = params.bubble_radius_m;
@@ -126,9 +153,9 @@ AvoidDecision DecideAvoid(std::span<const Eigen::Vector3d> probable_objects_G,
     r = std::min(r, o.norm());  // eq. 8 (a threat is <= s)
   while (true) {
     out.radius_m = r;
-    if (const auto v = SearchAtRadius(probable_objects_G, waypoint_G, r, h, params.floor_z_G)) {  // step 16
+    if (const auto v = SearchAtRadius(probable_objects_G, waypoint_G, r, h, params.floor_z_G, work)) {  // step 16
       out.setpoint_G = *v;
-      return out;
+      return;
     }
     if (r <= params.min_radius_m) break;
     // The paper's "halve the size of the safety bubble in each step", down to the floor.
@@ -136,7 +163,6 @@ AvoidDecision DecideAvoid(std::span<const Eigen::Vector3d> probable_objects_G,
   }
   out.kind = AvoidKind::kBrake;
   out.setpoint_G = Eigen::Vector3d::Zero();
-  return out;
 }
 
 }  // namespace saa::avoid

@@ -58,6 +58,9 @@ struct AvoidDecision {
 // Indices of the probable objects with |O_i| <= bubble_radius_m (step 10).
 std::vector<int> FindThreats(std::span<const Eigen::Vector3d> probable_objects_G,
                              double bubble_radius_m);
+// The same into threats (cleared, storage kept).
+void FindThreats(std::span<const Eigen::Vector3d> probable_objects_G, double bubble_radius_m,
+                 std::vector<int>& threats);
 
 // Memory budget of one search lattice with its sort keys [bytes]: 2 GB, at 44 bytes a
 // point (the point, two squared distances and an order index).
@@ -73,11 +76,24 @@ int64_t SearchLatticeSize(double radius_m, double spacing_m);
 // units of slack so boundary points survive rounding), in (z, y, x) lexicographic order.
 // Throws as SearchLatticeSize.
 std::vector<Eigen::Vector3d> SearchLattice(double radius_m, double spacing_m);
+// The same into lattice (cleared, storage kept).
+void SearchLattice(double radius_m, double spacing_m, std::vector<Eigen::Vector3d>& lattice);
+
+// The search's buffers, kept between frames so that a decision allocates nothing once
+// they have met the largest lattice.
+struct AvoidWorkspace {
+  std::vector<Eigen::Vector3d> near, lattice;
+  std::vector<double> to_w2, from_v2;
+  std::vector<int> order;
+};
 
 // Steps 10-19 for one frame. probable_objects_G are the probable ROI objects [m] (the
 // temporal filter's output); waypoint_G is W_n [m], anywhere. Throws
 // std::invalid_argument unless s > 0, h > 0, the floor is > 0 and all inputs are finite.
 AvoidDecision DecideAvoid(std::span<const Eigen::Vector3d> probable_objects_G,
                           const Eigen::Vector3d& waypoint_G, const AvoidParams& params = {});
+// The same into out (its threats' storage kept), with the buffers of work.
+void DecideAvoid(std::span<const Eigen::Vector3d> probable_objects_G, const Eigen::Vector3d& waypoint_G,
+                 const AvoidParams& params, AvoidDecision& out, AvoidWorkspace& work);
 
 }  // namespace saa::avoid

@@ -27,9 +27,19 @@ struct CcResult {
   int components = 0;        // connected components among the occupied ROI cells (0 when disabled)
 };
 
+// The labelling's buffers, kept between frames so that a frame allocates nothing.
+struct CcWorkspace {
+  std::vector<int> label;          // per ROI cell
+  std::vector<int> size_of_label;  // cells per component
+  std::vector<int> queue;          // breadth-first frontier
+};
+
 // Labels the components of og.roi_occupied and splits the cells into kept and removed.
 // With params.enabled false every occupied ROI cell is kept. Throws
 // std::invalid_argument if connectivity is not 6, 18 or 26.
 CcResult FilterConnectedComponents(const OccupancyGrid& og, const CcParams& params);
+// The same into out, with the buffers of work; both keep their storage.
+void FilterConnectedComponents(const OccupancyGrid& og, const CcParams& params, CcResult& out,
+                               CcWorkspace& work);
 
 }  // namespace saa::grid

@@ -31,5 +31,10 @@ struct GridFrameTimes {
 // BuildOccupancyGrid then FilterConnectedComponents; throws as they do.
 GridFrame BuildGridFrame(std::span<const Eigen::Vector3d> points_G, double ground_z_G,
                          const GridParams& grid_params, const CcParams& cc_params, GridFrameTimes* times = nullptr);
+// The same into frame, with the labelling's buffers in work: both keep their storage, so
+// a frame allocates nothing once they have met its sizes.
+void BuildGridFrame(std::span<const Eigen::Vector3d> points_G, double ground_z_G,
+                    const GridParams& grid_params, const CcParams& cc_params, GridFrame& frame,
+                    CcWorkspace& work, GridFrameTimes* times = nullptr);
 
 }  // namespace saa::grid

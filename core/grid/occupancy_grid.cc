@@ -109,7 +109,16 @@ double OccupancyThreshold(const GridParams& params, double range_m) {
 OccupancyGrid BuildOccupancyGrid(std::span<const Eigen::Vector3d> points_G, double ground_z_G,
                                  const GridParams& params) {
   OccupancyGrid og;
+  BuildOccupancyGrid(points_G, ground_z_G, params, og);
+  return og;
+}
+
+void BuildOccupancyGrid(std::span<const Eigen::Vector3d> points_G, double ground_z_G,
+                        const GridParams& params, OccupancyGrid& og) {
   og.layout = MakeGridLayout(params);
+  og.roi_occupied.clear();
+  og.shell_occupied.clear();
+  og.dropped_range = og.dropped_ground = 0;
   const GridLayout& L = og.layout;
   og.roi_counts.assign(L.roi_cells(), 0);
   og.shell_counts.assign(L.shell_cells(), 0);
@@ -160,7 +169,6 @@ OccupancyGrid BuildOccupancyGrid(std::span<const Eigen::Vector3d> points_G, doub
       og.shell_occupied.push_back(idx);
     }
   }
-  return og;
 }
 
 }  // namespace saa::grid

@@ -94,5 +94,9 @@ struct OccupancyGrid {
 // drone's altitude [m]. Throws std::invalid_argument on bad params (MakeGridLayout).
 OccupancyGrid BuildOccupancyGrid(std::span<const Eigen::Vector3d> points_G, double ground_z_G,
                                  const GridParams& params);
+// The same into og, whose vectors keep their storage: no allocation once they have
+// met a frame's sizes.
+void BuildOccupancyGrid(std::span<const Eigen::Vector3d> points_G, double ground_z_G,
+                        const GridParams& params, OccupancyGrid& og);
 
 }  // namespace saa::grid

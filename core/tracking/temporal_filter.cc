@@ -16,7 +16,10 @@ namespace {
 // point. Objects are ROI cell centres, so buckets of about D_grid hold ~1 point each.
 class NearestIndex {
  public:
-  NearestIndex(std::span<const Eigen::Vector3d> points, double bucket_m) : points_(points) {
+  // Indexes points in the buffers of b (their storage reused), which must outlive it.
+  template <typename Buffers>
+  NearestIndex(std::span<const Eigen::Vector3d> points, double bucket_m, Buffers& b)
+      : points_(points), start_(b.start), order_(b.order) {
     if (points.empty()) return;
     lo_ = points[0];
     Eigen::Vector3d hi = points[0];
@@ -32,14 +35,16 @@ class NearestIndex {
     bucket_m_ = bucket_m;
     dims_ = ((extent.array() / bucket_m_).floor() + 1).cast<int>();
     start_.assign(static_cast<std::size_t>(dims_.prod()) + 1, 0);
-    std::vector<int> bucket_of(points.size());
+    std::vector<int>& bucket_of = b.bucket_of;
+    bucket_of.resize(points.size());
     for (std::size_t n = 0; n < points.size(); ++n) {
       bucket_of[n] = Linear(BucketOf(points[n]));
       ++start_[bucket_of[n] + 1];
     }
-    for (std::size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
+    for (std::size_t k = 1; k < start_.size(); ++k) start_[k] += start_[k - 1];
     order_.resize(points.size());
-    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    std::vector<int>& fill = b.fill;
+    fill.assign(start_.begin(), start_.end() - 1);
     for (std::size_t n = 0; n < points.size(); ++n)
       order_[fill[bucket_of[n]]++] = static_cast<int>(n);
   }
@@ -93,8 +98,8 @@ class NearestIndex {
   Eigen::Vector3d lo_ = Eigen::Vector3d::Zero();  // lower corner of bucket (0, 0, 0) [m]
   double bucket_m_ = 1;
   Eigen::Array3i dims_ = Eigen::Array3i::Ones();  // buckets per axis
-  std::vector<int> start_;  // points of bucket b are order_[start_[b] .. start_[b + 1])
-  std::vector<int> order_;  // point indices sorted by bucket
+  std::vector<int>& start_;  // points of bucket b are order_[start_[b] .. start_[b + 1])
+  std::vector<int>& order_;  // point indices sorted by bucket
 };
 
 }  // namespace
@@ -108,14 +113,24 @@ TemporalFilter::TemporalFilter(const TemporalParams& params)
         "tracking: need grid_cell_m > 0, 0 < probability_threshold <= 1, history_frames >= 1, "
         "0 < quantile <= 1");
   }
+  // Small L: the window's slots are reserved; a large one grows once to L + 1.
+  d_max_history_.reserve(std::min(params.history_frames, 64) + 1);
 }
 
 TemporalFrame TemporalFilter::Update(std::span<const Eigen::Vector3d> objects_G,
                                      const Eigen::Isometry3d& X_GnGp) {
+  TemporalFrame out;
+  Update(objects_G, X_GnGp, out);
+  return out;
+}
+
+void TemporalFilter::Update(std::span<const Eigen::Vector3d> objects_G, const Eigen::Isometry3d& X_GnGp,
+                            TemporalFrame& out) {
   for (const Eigen::Vector3d& o : objects_G) {
     if (!o.allFinite()) throw std::invalid_argument("tracking: an object position is not finite");
   }
-  TemporalFrame out;
+  out.probable_objects_G.clear();
+  out.d_max_m.reset();
   out.sigma_m = sigma_m_;
   if (params_.ego_motion_compensation) {
     if (!X_GnGp.matrix().allFinite()) {
@@ -123,7 +138,7 @@ TemporalFrame TemporalFilter::Update(std::span<const Eigen::Vector3d> objects_G,
     }
     for (Eigen::Vector3d& p : previous_objects_G_) p = X_GnGp * p;
   }
-  const NearestIndex previous(previous_objects_G_, params_.grid_cell_m);
+  const NearestIndex previous(previous_objects_G_, params_.grid_cell_m, nearest_);
   const double inv = 1.0 / (sigma_m_ * std::sqrt(2.0));
   const std::size_t n = objects_G.size();
   out.displacement_m.resize(n);
@@ -140,7 +155,8 @@ TemporalFrame TemporalFilter::Update(std::span<const Eigen::Vector3d> objects_G,
 
   if (n > 0 && !previous_objects_G_.empty()) {  // eq. 5: otherwise there is no d_i to take
     if (params_.use_quantile) {
-      std::vector<double> d = out.displacement_m;
+      std::vector<double>& d = quantile_scratch_;
+      d.assign(out.displacement_m.begin(), out.displacement_m.end());
       const std::size_t rank = std::clamp<std::size_t>(
           // 1e-9: so that e.g. 0.28 x 25 = 7.000000000000001 in double gives rank 7, not 8.
           static_cast<std::size_t>(std::ceil(params_.quantile * static_cast<double>(n) - 1e-9)), 1,
@@ -153,7 +169,6 @@ TemporalFrame TemporalFilter::Update(std::span<const Eigen::Vector3d> objects_G,
   }
   previous_objects_G_.assign(objects_G.begin(), objects_G.end());
   PushSlot(out.d_max_m);
-  return out;
 }
 
 void TemporalFilter::SkipFrame() { PushSlot(std::nullopt); }
@@ -161,7 +176,7 @@ void TemporalFilter::SkipFrame() { PushSlot(std::nullopt); }
 void TemporalFilter::PushSlot(std::optional<double> d_max_m) {
   d_max_history_.push_back(d_max_m);
   while (static_cast<int>(d_max_history_.size()) > params_.history_frames)
-    d_max_history_.pop_front();
+    d_max_history_.erase(d_max_history_.begin());  // L is a few slots
   // Eq. 6 over the slots that have a d^max; D_grid when none has.
   double sum = 0;
   int count = 0;

@@ -23,7 +23,6 @@
 //  of the average (it divides by the slots that have one, not by L).
 #pragma once
 
-#include <deque>
 #include <optional>
 #include <span>
 #include <vector>
@@ -71,6 +70,10 @@ class TemporalFilter {
   // the transform) is not finite.
   TemporalFrame Update(std::span<const Eigen::Vector3d> objects_G,
                        const Eigen::Isometry3d& X_GnGp = Eigen::Isometry3d::Identity());
+  // The same into out, whose vectors keep their storage: with the filter's own buffers
+  // kept too, a frame allocates nothing once they have met its object count.
+  void Update(std::span<const Eigen::Vector3d> objects_G, const Eigen::Isometry3d& X_GnGp,
+              TemporalFrame& out);
 
   // A dropped frame: see the file comment.
   void SkipFrame();
@@ -79,7 +82,7 @@ class TemporalFilter {
   // Frame n-1's objects, all of them, in frame n-1's G [m].
   const std::vector<Eigen::Vector3d>& previous_objects_G() const { return previous_objects_G_; }
   // d^max of the last L frame slots, oldest first; empty optionals for slots without one.
-  const std::deque<std::optional<double>>& d_max_history() const { return d_max_history_; }
+  const std::vector<std::optional<double>>& d_max_history() const { return d_max_history_; }
   // sigma the next Update() will use [m].
   double sigma_m() const { return sigma_m_; }
 
@@ -88,8 +91,13 @@ class TemporalFilter {
 
   TemporalParams params_;
   std::vector<Eigen::Vector3d> previous_objects_G_;
-  std::deque<std::optional<double>> d_max_history_;
+  std::vector<std::optional<double>> d_max_history_;  // at most L + 1 slots, storage kept
   double sigma_m_;
+  // The nearest-neighbour index over frame n-1's objects, rebuilt each frame in these.
+  struct NearestBuffers {
+    std::vector<int> start, order, bucket_of, fill;
+  } nearest_;
+  std::vector<double> quantile_scratch_;  // the d_i for the quantile option
 };
 
 }  // namespace saa::tracking
