@@ -2,9 +2,9 @@
 #include "core/predict/cost_to_go.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
-#include <queue>
 #include <stdexcept>
 #include <utility>
 
@@ -22,12 +22,19 @@ double SegmentDistance2(const Eigen::Vector3d& a, const Eigen::Vector3d& b, cons
 }  // namespace
 
 CostToGo::CostToGo(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& goal_W,
-                   std::span<const Eigen::Vector3d> cells_W, const CostToGoParams& p)
-    : params_(p), goal_W_(goal_W), cells_W_(cells_W.begin(), cells_W.end()) {
+                   std::span<const Eigen::Vector3d> cells_W, const CostToGoParams& p) {
+  Build(centre_W, goal_W, cells_W, p);
+}
+
+void CostToGo::Build(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& goal_W,
+                     std::span<const Eigen::Vector3d> cells_W, const CostToGoParams& p) {
   if (!(p.cell_m > 0 && (p.half_extent_m.array() > 0).all() && p.clearance_m >= 0 &&
         std::isfinite(p.cell_m) && p.half_extent_m.allFinite() && std::isfinite(p.clearance_m))) {
     throw std::invalid_argument("CostToGoParams: positive cell and extents, clearance >= 0");
   }
+  params_ = p;
+  goal_W_ = goal_W;
+  cells_W_.assign(cells_W.begin(), cells_W.end());
   const double h = p.cell_m;
   const Eigen::Vector3i half = (p.half_extent_m / h + Eigen::Vector3d::Constant(1e-9))
                                    .array()
@@ -64,16 +71,21 @@ CostToGo::CostToGo(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& goal_
     }
   }
 
-  // Seeds.
+  // Seeds. The heap works as std::priority_queue with std::greater, in storage kept.
   using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  std::vector<Entry>& open = open_;
+  open.clear();
+  const auto push = [&](const Entry& e) {
+    open.push_back(e);
+    std::push_heap(open.begin(), open.end(), std::greater<Entry>());
+  };
   const auto seed = [&](const Eigen::Vector3i& ijk) {
     const int id = Index(ijk);
     if (blocked_[id]) return;
     const double d = (NodePosition(ijk) - goal_W_).norm();
     if (d < dist_[id]) {
       dist_[id] = d;
-      open.push({d, id});
+      push({d, id});
     }
   };
   const Eigen::Vector3d g = (goal_W_ - origin_) / h;
@@ -109,19 +121,21 @@ CostToGo::CostToGo(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& goal_
   }
 
   // Dijkstra over the 26 neighbours.
-  std::vector<std::pair<Eigen::Vector3i, double>> steps;
+  std::array<std::pair<Eigen::Vector3i, double>, 26> steps;
+  int num_steps = 0;
   for (int dk = -1; dk <= 1; ++dk) {
     for (int dj = -1; dj <= 1; ++dj) {
       for (int di = -1; di <= 1; ++di) {
         if (di || dj || dk) {
-          steps.push_back({Eigen::Vector3i(di, dj, dk), h * std::sqrt(double(di * di + dj * dj + dk * dk))});
+          steps[num_steps++] = {Eigen::Vector3i(di, dj, dk), h * std::sqrt(double(di * di + dj * dj + dk * dk))};
         }
       }
     }
   }
   while (!open.empty()) {
-    const auto [d, id] = open.top();
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), std::greater<Entry>());
+    const auto [d, id] = open.back();
+    open.pop_back();
     if (d > dist_[id]) continue;
     const Eigen::Vector3i ijk(id % dims_.x(), (id / dims_.x()) % dims_.y(), id / (dims_.x() * dims_.y()));
     for (const auto& [off, len] : steps) {
@@ -130,7 +144,7 @@ CostToGo::CostToGo(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& goal_
       const int nid = Index(nb);
       if (blocked_[nid] || d + len >= dist_[nid]) continue;
       dist_[nid] = d + len;
-      open.push({dist_[nid], nid});
+      push({dist_[nid], nid});
     }
   }
 }

@@ -26,6 +26,7 @@
 #include <Eigen/Core>
 #include <limits>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace saa::predict {
@@ -47,6 +48,12 @@ class CostToGo {
   // non-positive cell or extent, or a negative clearance.
   CostToGo(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& goal_W,
            std::span<const Eigen::Vector3d> static_cells_W, const CostToGoParams& params = {});
+  // An empty lattice, for Build.
+  CostToGo() = default;
+  // Remakes the lattice as the constructor does, in this object's storage: no allocation
+  // once it has met the lattice's size and the cell count.
+  void Build(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& goal_W,
+             std::span<const Eigen::Vector3d> static_cells_W, const CostToGoParams& params = {});
 
   // The cost of x_W [m] (see above); always finite.
   double At(const Eigen::Vector3d& x_W) const;
@@ -69,12 +76,13 @@ class CostToGo {
   }
 
   CostToGoParams params_;
-  Eigen::Vector3d goal_W_;
+  Eigen::Vector3d goal_W_ = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> cells_W_;
-  Eigen::Vector3d origin_;  // node (0, 0, 0) [m]
-  Eigen::Vector3i dims_;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  // node (0, 0, 0) [m]
+  Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
   std::vector<char> blocked_;
   std::vector<double> dist_;
+  std::vector<std::pair<double, int>> open_;  // Dijkstra's heap: (distance, node), least on top
   double penalty_m_ = 0;
 };
 

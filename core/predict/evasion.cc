@@ -33,8 +33,15 @@ double SegmentDistance2(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 std::vector<Eigen::Vector3d> EvasionCandidates(const Eigen::Vector3d& p_d, double t_star_s,
                                                const EvasionParams& p) {
-  Check(p);
   std::vector<Eigen::Vector3d> out;
+  EvasionCandidates(p_d, t_star_s, p, out);
+  return out;
+}
+
+void EvasionCandidates(const Eigen::Vector3d& p_d, double t_star_s, const EvasionParams& p,
+                       std::vector<Eigen::Vector3d>& out) {
+  Check(p);
+  out.clear();
   const double s = p.bubble_radius_m, h = p.lattice_spacing_m;
   const int n = static_cast<int>(std::floor(s / h + 1e-9));
   for (int k = -n; k <= n; ++k) {
@@ -53,17 +60,24 @@ std::vector<Eigen::Vector3d> EvasionCandidates(const Eigen::Vector3d& p_d, doubl
     for (const Eigen::Vector3d& u : CubeDirections()) out.push_back(p_d + f * reach * u);
   }
   std::erase_if(out, [&](const Eigen::Vector3d& v) { return v.z() < p.floor_z_W; });
-  return out;
 }
 
 Clearance PredictedClearance(std::span<const Eigen::Vector3d> path, double sample_s,
                              std::span<const MovingObstacle> moving,
                              std::span<const Eigen::Vector3d> cells, double cap_m, double s_m,
                              double pad) {
+  std::vector<double> dk;
+  return PredictedClearance(path, sample_s, moving, cells, cap_m, s_m, pad, dk);
+}
+
+Clearance PredictedClearance(std::span<const Eigen::Vector3d> path, double sample_s,
+                             std::span<const MovingObstacle> moving,
+                             std::span<const Eigen::Vector3d> cells, double cap_m, double s_m,
+                             double pad, std::vector<double>& dk) {
   Clearance out{cap_m, 0.0, cap_m, cap_m};
   if (path.empty()) return out;
   const size_t n = path.size();
-  std::vector<double> dk(n, cap_m);  // per-sample distance to everything, capped
+  dk.assign(n, cap_m);  // per-sample distance to everything, capped
   double best = cap_m;
   // Moving: relative positions r_k = p_o(t_k) - x_k; between samples both move linearly.
   for (const MovingObstacle& o : moving) {
@@ -116,8 +130,14 @@ bool Feasible(const Clearance& c, double s) {
 }
 
 EvasionResult ChooseEvasion(const EvasionInput& in, const EvasionParams& p) {
+  EvasionWorkspace work;
+  return ChooseEvasion(in, p, work);
+}
+
+EvasionResult ChooseEvasion(const EvasionInput& in, const EvasionParams& p, EvasionWorkspace& work) {
   Check(p);
-  std::vector<Eigen::Vector3d> cand = EvasionCandidates(in.p_d_W, in.t_star_s, p);
+  std::vector<Eigen::Vector3d>& cand = work.candidates;
+  EvasionCandidates(in.p_d_W, in.t_star_s, p, cand);
   if (in.current_setpoint_W && in.same_threats) {
     const Eigen::Vector3d cur = *in.current_setpoint_W;
     std::erase_if(cand, [&](const Eigen::Vector3d& v) { return (v - cur).norm() > p.max_reach_m; });
@@ -139,20 +159,23 @@ EvasionResult ChooseEvasion(const EvasionInput& in, const EvasionParams& p) {
   r.candidates = static_cast<int>(cand.size());
   const auto clearance_of = [&](const Eigen::Vector3d& v) {
     ++r.rollouts;
-    const std::vector<Eigen::Vector3d> path =
-        Rollout(in.reference, v, p.horizon_s, p.sample_s, p.reference);
-    return PredictedClearance(path, p.sample_s, in.moving, in.static_cells_W, p.clearance_cap_m,
-                              p.bubble_radius_m, p.static_cell_pad_m);
+    Rollout(in.reference, v, p.horizon_s, p.sample_s, p.reference, work.path);
+    return PredictedClearance(work.path, p.sample_s, in.moving, in.static_cells_W, p.clearance_cap_m,
+                              p.bubble_radius_m, p.static_cell_pad_m, work.dk);
   };
-  std::vector<double> cost(cand.size());
+  std::vector<double>& cost = work.cost;
+  cost.resize(cand.size());
   for (size_t i = 0; i < cand.size(); ++i) cost[i] = cost_of(cand[i], false);
-  std::vector<int> order(cand.size());
+  std::vector<int>& order = work.order;
+  order.resize(cand.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost[a] < cost[b]; });
+  // By cost, ties in candidate order: a stable sort's order, without its buffer.
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return cost[a] < cost[b] || (cost[a] == cost[b] && a < b); });
 
   // The cheapest feasible candidate: roll out in order of cost and stop at the first,
   // then among those of the same cost the one with the largest clearance.
-  std::vector<Clearance> clear(cand.size(), Clearance{-std::numeric_limits<double>::infinity(), 0});
+  std::vector<Clearance>& clear = work.clear;
+  clear.assign(cand.size(), Clearance{-std::numeric_limits<double>::infinity(), 0});
   int best = -1;
   for (int i : order) {
     if (best >= 0 && cost[i] > cost[best] + 1e-9) break;

@@ -112,6 +112,9 @@ struct EvasionResult {
 // The candidates around p_d (lattice then directions, in that order), the floor applied.
 std::vector<Eigen::Vector3d> EvasionCandidates(const Eigen::Vector3d& p_d_W, double t_star_s,
                                                const EvasionParams& params);
+// The same into out (cleared, storage kept).
+void EvasionCandidates(const Eigen::Vector3d& p_d_W, double t_star_s, const EvasionParams& params,
+                       std::vector<Eigen::Vector3d>& out);
 
 struct Clearance {
   double min_m = 0;         // minimum distance over the path, exact between samples, capped [m]
@@ -133,8 +136,23 @@ Clearance PredictedClearance(std::span<const Eigen::Vector3d> path_W, double sam
                              std::span<const MovingObstacle> moving,
                              std::span<const Eigen::Vector3d> static_cells_W, double cap_m,
                              double s_m, double cell_pad_m = 0);
+// The same with its per-sample distances in dk (storage kept).
+Clearance PredictedClearance(std::span<const Eigen::Vector3d> path_W, double sample_s,
+                             std::span<const MovingObstacle> moving,
+                             std::span<const Eigen::Vector3d> static_cells_W, double cap_m,
+                             double s_m, double cell_pad_m, std::vector<double>& dk);
 
 // The choice above. Throws std::invalid_argument for bad params.
 EvasionResult ChooseEvasion(const EvasionInput& in, const EvasionParams& params = {});
+
+// ChooseEvasion's buffers, kept between frames: a choice allocates nothing once they
+// have met its candidate count.
+struct EvasionWorkspace {
+  std::vector<Eigen::Vector3d> candidates, path;
+  std::vector<double> cost, dk;
+  std::vector<int> order;
+  std::vector<Clearance> clear;
+};
+EvasionResult ChooseEvasion(const EvasionInput& in, const EvasionParams& params, EvasionWorkspace& work);
 
 }  // namespace saa::predict

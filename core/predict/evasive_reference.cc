@@ -82,6 +82,13 @@ RefState Advance(const RefState& s, const Eigen::Vector3d& j, double h) {
 
 std::vector<Eigen::Vector3d> Rollout(const RefState& s0, const Eigen::Vector3d& g, double horizon_s,
                                      double sample_s, const EvasiveParams& p) {
+  std::vector<Eigen::Vector3d> out;
+  Rollout(s0, g, horizon_s, sample_s, p, out);
+  return out;
+}
+
+void Rollout(const RefState& s0, const Eigen::Vector3d& g, double horizon_s, double sample_s,
+             const EvasiveParams& p, std::vector<Eigen::Vector3d>& out) {
   Check(p);
   const double ratio = sample_s / p.step_s;
   const long every = std::lround(ratio);
@@ -89,7 +96,7 @@ std::vector<Eigen::Vector3d> Rollout(const RefState& s0, const Eigen::Vector3d& 
     throw std::invalid_argument("Rollout: sample_s must be a whole number of steps");
   }
   const long samples = static_cast<long>(std::floor(horizon_s / sample_s + 1e-9));
-  std::vector<Eigen::Vector3d> out;
+  out.clear();
   out.reserve(samples + 1);
   RefState s = s0;
   out.push_back(s.p);
@@ -97,7 +104,6 @@ std::vector<Eigen::Vector3d> Rollout(const RefState& s0, const Eigen::Vector3d& 
     for (long i = 0; i < every; ++i) s = Advance(s, StepJerk(s, g, p), p.step_s);
     out.push_back(s.p);
   }
-  return out;
 }
 
 EvasiveReference::EvasiveReference(const EvasiveParams& params) : params_(params) {

@@ -74,6 +74,9 @@ RefState Advance(const RefState& s, const Eigen::Vector3d& jerk, double dt_s);
 std::vector<Eigen::Vector3d> Rollout(const RefState& s0, const Eigen::Vector3d& setpoint_W,
                                      double horizon_s, double sample_s,
                                      const EvasiveParams& params = {});
+// The same into path (cleared, storage kept).
+void Rollout(const RefState& s0, const Eigen::Vector3d& setpoint_W, double horizon_s, double sample_s,
+             const EvasiveParams& params, std::vector<Eigen::Vector3d>& path);
 
 class EvasiveReference {
  public:

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/util/reuse.h"
+
 namespace saa::predict {
 
 Eigen::Isometry3d GridPose(double yaw_rad, const Eigen::Vector3d& p_WB) {
@@ -16,10 +18,19 @@ Eigen::Isometry3d GridPose(double yaw_rad, const Eigen::Vector3d& p_WB) {
 
 std::vector<Object> GroupObjects(std::span<const int> cells, const grid::GridLayout& layout,
                                  const Eigen::Isometry3d& X_WG, const ObjectParams& params) {
+  std::vector<Object> objects;
+  ObjectWorkspace work;
+  GroupObjects(cells, layout, X_WG, params, objects, work);
+  return objects;
+}
+
+void GroupObjects(std::span<const int> cells, const grid::GridLayout& layout, const Eigen::Isometry3d& X_WG,
+                  const ObjectParams& params, std::vector<Object>& objects, ObjectWorkspace& work) {
   if (!(params.extent_pad_cells >= 0))
     throw std::invalid_argument("GroupObjects: extent_pad_cells must be >= 0");
   const int n = layout.roi_cells();
-  std::vector<int> sorted(cells.begin(), cells.end());
+  std::vector<int>& sorted = work.sorted;
+  sorted.assign(cells.begin(), cells.end());
   for (int c : sorted) {
     if (c < 0 || c >= n) throw std::invalid_argument("GroupObjects: cell index outside the ROI");
   }
@@ -28,15 +39,23 @@ std::vector<Object> GroupObjects(std::span<const int> cells, const grid::GridLay
 
   // Dense labels over the ROI: -2 not a cell, -1 unlabelled cell, >= 0 component. The
   // ROI is a few thousand cells, so a dense array is cheaper than a hash set.
-  std::vector<int> label(n, -2);
+  std::vector<int>& label = work.label;
+  label.assign(n, -2);
   for (int c : sorted) label[c] = -1;
   const Eigen::Vector3i dims = layout.roi_dims;
-  std::vector<Object> objects;
-  std::vector<int> stack;
+  std::vector<int>& stack = work.stack;
+  // Objects are filled in place: an element kept from an earlier frame keeps its
+  // vectors' storage.
+  size_t count = 0;
   for (int seed : sorted) {
     if (label[seed] != -1) continue;
-    const int id = static_cast<int>(objects.size());
-    Object obj;
+    const int id = static_cast<int>(count);
+    if (count == objects.size()) ResizeReusing(objects, count + 1, work.spare);
+    Object& obj = objects[count++];
+    obj.cells.clear();
+    obj.cells_W.clear();
+    obj.cells.reserve(work.max_cells);
+    obj.cells_W.reserve(work.max_cells);
     label[seed] = id;
     stack.assign(1, seed);
     while (!stack.empty()) {
@@ -59,10 +78,11 @@ std::vector<Object> GroupObjects(std::span<const int> cells, const grid::GridLay
       }
     }
     std::sort(obj.cells.begin(), obj.cells.end());
+    work.max_cells = std::max(work.max_cells, obj.cells.size());
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     double best = std::numeric_limits<double>::infinity();
-    std::vector<Eigen::Vector3d> centres_G;
-    centres_G.reserve(obj.cells.size());
+    std::vector<Eigen::Vector3d>& centres_G = work.centres_G;
+    centres_G.clear();
     for (int c : obj.cells) {
       const Eigen::Vector3d p_G = layout.RoiCentre(c);
       centres_G.push_back(p_G);
@@ -75,7 +95,6 @@ std::vector<Object> GroupObjects(std::span<const int> cells, const grid::GridLay
     }
     obj.centroid_G = sum / static_cast<double>(obj.cells.size());
     double rmax = 0;
-    obj.cells_W.reserve(centres_G.size());
     for (const Eigen::Vector3d& p_G : centres_G) {
       rmax = std::max(rmax, (p_G - obj.centroid_G).norm());
       obj.cells_W.push_back(X_WG * p_G);
@@ -84,9 +103,8 @@ std::vector<Object> GroupObjects(std::span<const int> cells, const grid::GridLay
     obj.nearest_range_m = best;
     obj.centroid_W = X_WG * obj.centroid_G;
     obj.nearest_W = X_WG * obj.nearest_G;
-    objects.push_back(std::move(obj));
   }
-  return objects;
+  ResizeReusing(objects, count, work.spare);
 }
 
 }  // namespace saa::predict

@@ -43,6 +43,18 @@ struct Object {
 std::vector<Object> GroupObjects(std::span<const int> cells, const grid::GridLayout& layout,
                                  const Eigen::Isometry3d& X_WG, const ObjectParams& params = {});
 
+// GroupObjects' buffers, kept between frames.
+struct ObjectWorkspace {
+  std::vector<int> sorted, label, stack;
+  std::vector<Eigen::Vector3d> centres_G;
+  std::vector<Object> spare;  // objects of earlier frames not needed now (core/util/reuse.h)
+  size_t max_cells = 0;       // the most cells an object has had: each object's lists reserve it
+};
+// The same into objects, whose elements (and their vectors) keep their storage: with
+// work's buffers, no allocation once they have met a frame's sizes.
+void GroupObjects(std::span<const int> cells, const grid::GridLayout& layout, const Eigen::Isometry3d& X_WG,
+                  const ObjectParams& params, std::vector<Object>& objects, ObjectWorkspace& work);
+
 // The grid pose of a drone at p_WB with heading yaw_rad: G turns with the yaw only.
 Eigen::Isometry3d GridPose(double yaw_rad, const Eigen::Vector3d& p_WB);
 

@@ -8,6 +8,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include "core/util/reuse.h"
+
 namespace saa::predict {
 namespace {
 
@@ -42,22 +44,51 @@ PredictiveSaa::PredictiveSaa(std::vector<geometry::StereoRig> rigs, const Predic
   }
 }
 
+void PredictiveSaa::CopyTracks(std::vector<Track>& out) {
+  const std::vector<Track>& tracks = tracker_.tracks();
+  for (const Track& t : tracks) max_track_cells_ = std::max(max_track_cells_, t.cells_W.size());
+  ResizeReusing(out, tracks.size(), spare_tracks_);
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    out[i].cells_W.reserve(max_track_cells_);  // an element may have held a smaller track
+    out[i] = tracks[i];
+  }
+}
+
 PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
+  PredictiveDecision d;
+  Step(in, d);
+  return d;
+}
+
+void PredictiveSaa::Step(const PredictiveInput& in, PredictiveDecision& d) {
   if (!in.layout) throw std::invalid_argument("PredictiveSaa::Step: no grid layout");
   const grid::GridLayout& layout = *in.layout;
-  PredictiveDecision d;
+  d.kind = avoid::AvoidKind::kContinue;
+  d.setpoint_W.setZero();
+  d.restarted = false;
+  d.evasion = {};
+  d.threats.clear();
+  d.d_free = {};
+  d.times = {};
   auto t0 = std::chrono::steady_clock::now();
-  d.objects = GroupObjects(in.probable_cells, layout, in.X_WG, params_.objects);
+  GroupObjects(in.probable_cells, layout, in.X_WG, params_.objects, d.objects, object_work_);
   d.times.objects_ms = MsSince(t0);
 
   // Observable now: inside a pair's view and depth range, and inside the ROI, the only
   // place objects come from.
   t0 = std::chrono::steady_clock::now();
   const Eigen::Isometry3d X_GW = in.X_WG.inverse();
-  const SeesWorldPoint sees = [&](const Eigen::Vector3d& p_W) {
-    const Eigen::Vector3d p_G = X_GW * p_W;
-    if ((p_G.cwiseAbs().array() >= layout.roi_half_m.array()).any()) return false;
-    return coverage_.SeesPoint_W(p_W, in.R_WB, in.p_WB);
+  // One pointer captured, so that std::function keeps it without allocating.
+  const struct {
+    const Eigen::Isometry3d& X_GW;
+    const grid::GridLayout& layout;
+    const Coverage& coverage;
+    const PredictiveInput& in;
+  } view{X_GW, layout, coverage_, in};
+  const SeesWorldPoint sees = [&view](const Eigen::Vector3d& p_W) {
+    const Eigen::Vector3d p_G = view.X_GW * p_W;
+    if ((p_G.cwiseAbs().array() >= view.layout.roi_half_m.array()).any()) return false;
+    return view.coverage.SeesPoint_W(p_W, view.in.R_WB, view.in.p_WB);
   };
   tracker_.Step(in.t_s, d.objects, in.p_WB, sees);
   d.times.track_ms = MsSince(t0);
@@ -65,8 +96,10 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   // Threats: moving tracks by their closest approach; static and tentative tracks by
   // their cells (a tentative track is a probable object the paper would already test).
   t0 = std::chrono::steady_clock::now();
-  std::vector<MovingObstacle> moving;
-  std::vector<Eigen::Vector3d> static_cells;
+  std::vector<MovingObstacle>& moving = moving_;
+  moving.clear();
+  std::vector<Eigen::Vector3d>& static_cells = static_cells_;
+  static_cells.clear();
   double t_star = std::numeric_limits<double>::infinity();
   bool all_static = true;
   for (const Track& t : tracker_.tracks()) {
@@ -93,8 +126,8 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   // Governor inputs: free distance per direction, bounded by the ROI where covered.
   t0 = std::chrono::steady_clock::now();
   {
-    std::vector<Eigen::Vector3d> rel;
-    rel.reserve(static_cells.size() + moving.size());
+    std::vector<Eigen::Vector3d>& rel = rel_;
+    rel.clear();
     for (const Eigen::Vector3d& c : static_cells) {
       const Eigen::Vector3d x = c - in.p_WB;
       const double r = x.norm();
@@ -141,16 +174,16 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
         (now.p - current_setpoint_W_).norm() >= params_.settle_distance_m) {
       d.kind = braking_ ? avoid::AvoidKind::kBrake : avoid::AvoidKind::kAvoid;
       d.setpoint_W = current_setpoint_W_;
-      d.tracks = tracker_.tracks();
-      return d;
+      CopyTracks(d.tracks);
+      return;
     }
   }
   if (d.threats.empty()) {
     d.kind = avoid::AvoidKind::kContinue;
     d.setpoint_W = in.waypoint_W;
     evading_ = braking_ = false;
-    d.tracks = tracker_.tracks();
-    return d;
+    CopyTracks(d.tracks);
+    return;
   }
 
   t0 = std::chrono::steady_clock::now();
@@ -167,7 +200,8 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   ei.t_star_s = t_star;
   ei.all_threats_static = all_static;
   if (evading_) ei.current_setpoint_W = current_setpoint_W_;
-  std::vector<int> ids;
+  std::vector<int>& ids = ids_;
+  ids.clear();
   for (const ThreatEntry& e : d.threats) ids.push_back(e.track_id);
   std::sort(ids.begin(), ids.end());
   ei.same_threats = std::includes(threat_ids_.begin(), threat_ids_.end(), ids.begin(), ids.end());
@@ -176,17 +210,16 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
     return coverage_.CoversDirection_B(in.R_WB.transpose() * u_W);
   };
   // The way around the static cells, on a lattice over the ROI (their only place).
-  std::optional<CostToGo> to_go;
   if (params_.go_around && !static_cells.empty()) {
     CostToGoParams cp;
     cp.cell_m = ep.lattice_spacing_m;
     cp.half_extent_m = layout.roi_half_m;
     cp.clearance_m = ep.bubble_radius_m + ep.static_cell_pad_m;
     cp.floor_z_W = ep.floor_z_W;
-    to_go.emplace(in.p_WB, in.waypoint_W, static_cells, cp);
-    ei.cost_to_go = [&](const Eigen::Vector3d& v_W) { return to_go->At(v_W); };
+    to_go_.Build(in.p_WB, in.waypoint_W, static_cells, cp);
+    ei.cost_to_go = [this](const Eigen::Vector3d& v_W) { return to_go_.At(v_W); };
   }
-  d.evasion = ChooseEvasion(ei, ep);
+  d.evasion = ChooseEvasion(ei, ep, evasion_work_);
   d.kind =
       d.evasion.kind == EvasionKind::kBrake ? avoid::AvoidKind::kBrake : avoid::AvoidKind::kAvoid;
   d.setpoint_W = d.evasion.setpoint_W;
@@ -201,8 +234,7 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
   evading_ = true;
   current_setpoint_W_ = d.setpoint_W;
   d.times.evasion_ms = MsSince(t0);
-  d.tracks = tracker_.tracks();
-  return d;
+  CopyTracks(d.tracks);
 }
 
 }  // namespace saa::predict

@@ -106,6 +106,10 @@ class PredictiveSaa {
   PredictiveSaa(std::vector<geometry::StereoRig> rigs, const PredictiveParams& params = {});
 
   PredictiveDecision Step(const PredictiveInput& in);
+  // The same into out, whose vectors (and its objects' and tracks') keep their storage,
+  // as do the stages' own buffers (the evasion's rollouts, the way-around lattice): once
+  // they have met a frame's counts, a frame allocates nothing.
+  void Step(const PredictiveInput& in, PredictiveDecision& out);
 
   // The evasive reference to fly while kind != kContinue.
   EvasiveReference& reference() { return reference_; }
@@ -115,6 +119,9 @@ class PredictiveSaa {
   const PredictiveParams& params() const { return params_; }
 
  private:
+  // tracks = the tracker's tracks, their elements' storage kept.
+  void CopyTracks(std::vector<Track>& tracks);
+
   PredictiveParams params_;
   Coverage coverage_;
   Tracker tracker_;
@@ -123,6 +130,15 @@ class PredictiveSaa {
   bool braking_ = false;  // the current manoeuvre is a brake (its hold point is kept)
   Eigen::Vector3d current_setpoint_W_ = Eigen::Vector3d::Zero();
   std::vector<int> threat_ids_;  // track ids of the last frame's threats, ascending
+  // Step's buffers, kept between frames.
+  ObjectWorkspace object_work_;
+  std::vector<MovingObstacle> moving_;
+  std::vector<Eigen::Vector3d> static_cells_, rel_;
+  std::vector<int> ids_;
+  CostToGo to_go_;  // the way around the static cells, rebuilt in place when evading
+  EvasionWorkspace evasion_work_;
+  std::vector<Track> spare_tracks_;  // the decision's surplus track copies (core/util/reuse.h)
+  size_t max_track_cells_ = 0;       // the most cells a track has had
 };
 
 }  // namespace saa::predict

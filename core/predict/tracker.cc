@@ -27,6 +27,12 @@ double Tracker::MinCellDistance(const Track& t, const Object& o) const {
   return std::sqrt(best);
 }
 
+void Tracker::AssignCells(Track& t, const Object& o) {
+  max_cells_ = std::max(max_cells_, o.cells_W.size());
+  t.cells_W.reserve(max_cells_);  // so that reborn and re-matched tracks keep their storage
+  t.cells_W = o.cells_W;
+}
+
 void Tracker::Classify(Track& t) const {
   if (t.extent_m > params_.static_extent_m) t.ever_large = true;
   const Eigen::Vector3d v = t.kf.v();
@@ -59,7 +65,8 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
     ++t.age_frames;
   }
 
-  std::vector<Eigen::Matrix3d> R(objects.size());
+  std::vector<Eigen::Matrix3d>& R = R_;
+  R.resize(objects.size());
   for (size_t i = 0; i < objects.size(); ++i) {
     R[i] = CentroidCovariance(objects[i].centroid_W - p_d_W, params_.cell_m, params_.focal_px,
                               params_.baseline_m, params_.sigma_d_px);
@@ -67,11 +74,8 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
 
   // Admissible pairs: inside the gate (cost = the squared Mahalanobis distance), or, for
   // a large track or object, touching cells (cost past every gated pair).
-  struct Pair {
-    double cost;
-    int track, object;
-  };
-  std::vector<Pair> pairs;
+  std::vector<Pair>& pairs = pairs_;
+  pairs.clear();
   const double touch = params_.touch_cells * params_.cell_m + 1e-9;
   for (size_t k = 0; k < tracks_.size(); ++k) {
     const Track& t = tracks_[k];
@@ -100,11 +104,13 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
     if (a.track != b.track) return a.track < b.track;
     return a.object < b.object;
   });
-  std::vector<int> track_of(objects.size(), -1);
-  std::vector<bool> track_used(tracks_.size(), false);
+  std::vector<int>& track_of = track_of_;
+  track_of.assign(objects.size(), -1);
+  std::vector<char>& track_used = track_used_;
+  track_used.assign(tracks_.size(), 0);
   for (const Pair& p : pairs) {
     if (track_used[p.track] || track_of[p.object] >= 0) continue;
-    track_used[p.track] = true;
+    track_used[p.track] = 1;
     track_of[p.object] = p.track;
   }
 
@@ -121,7 +127,7 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
       t.last_hit_s = t_s;
       t.unseen_in_view = 0;
       t.extent_m = o.extent_m;
-      t.cells_W = o.cells_W;
+      AssignCells(t, o);
       t.nearest_W = o.nearest_W;
       if (t.state == TrackState::kCoasting) t.state = TrackState::kConfirmed;
     } else {
@@ -138,9 +144,14 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
 
   // Deletion: a tentative track that can no longer reach M hits in its first N frames; a
   // coasting track past its coast time or seen-but-missed too often.
-  std::vector<Track> kept;
-  kept.reserve(tracks_.size() + objects.size());
-  std::vector<int> new_index(tracks_.size(), -1);
+  std::vector<Track>& kept = kept_;
+  kept.clear();
+  // kept and tracks_ trade places every frame: each holds as many as the other has.
+  kept.reserve(tracks_.capacity());
+  std::vector<int>& new_index = new_index_;
+  new_index.assign(tracks_.size(), -1);
+  // Room for every track to die at once: spare_ grows only with the pool of tracks.
+  spare_.reserve(spare_.size() + tracks_.size());
   for (size_t k = 0; k < tracks_.size(); ++k) {
     Track& t = tracks_[k];
     bool drop = false;
@@ -153,6 +164,8 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
     if (!drop) {
       new_index[k] = static_cast<int>(kept.size());
       kept.push_back(std::move(t));
+    } else {
+      spare_.push_back(std::move(t));  // its cell list's storage, for a later birth
     }
   }
   object_track_ids_.assign(objects.size(), -1);
@@ -163,12 +176,16 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
     }
     const Object& o = objects[i];
     Track t;
+    if (!spare_.empty()) {  // a fresh track with a deleted one's cell list storage
+      t.cells_W = std::move(spare_.back().cells_W);
+      spare_.pop_back();
+    }
     t.id = next_id_++;
     t.kf = ConstantVelocityKalman(o.centroid_W, R[i], params_.sigma_v0_mps);
     t.object = static_cast<int>(i);
     t.last_hit_s = t_s;
     t.extent_m = o.extent_m;
-    t.cells_W = o.cells_W;
+    AssignCells(t, o);
     t.nearest_W = o.nearest_W;
     Classify(t);
     t.is_static = true;  // a single fix has no velocity
@@ -176,7 +193,7 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
     object_track_ids_[i] = t.id;
     kept.push_back(std::move(t));
   }
-  tracks_ = std::move(kept);
+  tracks_.swap(kept);  // both keep their storage for the next frame
 }
 
 }  // namespace saa::predict

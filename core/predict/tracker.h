@@ -101,11 +101,27 @@ class Tracker {
 
  private:
   void Classify(Track& t) const;
+  void AssignCells(Track& t, const Object& o);  // t's cells = o's
   double MinCellDistance(const Track& t, const Object& o) const;
+
+  // A gated pair of track k and object i, by cost.
+  struct Pair {
+    double cost;
+    int track, object;
+  };
 
   TrackerParams params_;
   std::vector<Track> tracks_;
   std::vector<int> object_track_ids_;
+  // Step's buffers, kept between frames: a frame allocates nothing once they have met
+  // its track and object counts. Deleted tracks wait in spare_ to be reborn with their
+  // cell lists' storage.
+  std::vector<Eigen::Matrix3d> R_;
+  std::vector<Pair> pairs_;
+  std::vector<int> track_of_, new_index_;
+  std::vector<char> track_used_;
+  std::vector<Track> kept_, spare_;
+  size_t max_cells_ = 0;  // the most cells a track has had: cell lists reserve it
   int next_id_ = 0;
   double last_t_s_ = 0;
   bool started_ = false;
