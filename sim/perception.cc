@@ -123,8 +123,7 @@ PerceptionFrame Perception::Process(mjData* d, const control::BodyState& s, cons
     }
   }
 
-  FrameInput in;
-  in.pairs = pairs;
+  FrameInput in;  // no pairs: Decide reads no images
   in.R_WB = PerturbAttitude(R_WB, nz.attitude_sigma_deg, rng_);
   in.p_WB = p_WB;
   in.v_WB_W = s.v_WB_W;

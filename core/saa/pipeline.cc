@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <exception>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -11,6 +13,77 @@
 #include "core/util/stopwatch.h"
 
 namespace saa {
+
+// Stereo threads 1 .. n-1, started with the pipeline: each waits for a Match, does its
+// share and reports back. One condition variable each way; no allocation per Match.
+struct Pipeline::Workers {
+  std::mutex mutex;
+  std::condition_variable start, done;
+  const std::vector<StereoImages>* pairs = nullptr;  // the Match being worked on
+  long generation = 0;                               // Matches handed out so far
+  int running = 0;                                   // workers still on the current one
+  bool stop = false;
+  std::vector<std::exception_ptr> errors;            // by thread, from the current Match
+  std::vector<std::thread> threads;
+
+  Workers(Pipeline& pipe, size_t n) : errors(n) {
+    for (size_t k = 1; k < n; ++k) threads.emplace_back([this, &pipe, k] { Loop(pipe, k); });
+  }
+  ~Workers() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      stop = true;
+    }
+    start.notify_all();
+    for (std::thread& t : threads) t.join();
+  }
+  void Loop(Pipeline& pipe, size_t k) {
+    long seen = 0;
+    while (true) {
+      const std::vector<StereoImages>* job;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        start.wait(lock, [&] { return stop || generation != seen; });
+        if (stop) return;
+        seen = generation;
+        job = pairs;
+      }
+      std::exception_ptr error;
+      try {
+        pipe.MatchShare(k, *job);
+      } catch (...) {
+        error = std::current_exception();
+      }
+      const std::lock_guard<std::mutex> lock(mutex);
+      errors[k] = error;
+      if (--running == 0) done.notify_one();
+    }
+  }
+  // Runs share 0 in the calling thread beside the workers' shares; rethrows the
+  // first error by thread.
+  void Run(Pipeline& pipe, const std::vector<StereoImages>& job) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      pairs = &job;
+      running = static_cast<int>(threads.size());
+      ++generation;
+    }
+    start.notify_all();
+    try {
+      pipe.MatchShare(0, job);
+      errors[0] = nullptr;
+    } catch (...) {
+      errors[0] = std::current_exception();
+    }
+    std::unique_lock<std::mutex> lock(mutex);
+    done.wait(lock, [&] { return running == 0; });
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+  }
+};
+
+Pipeline::~Pipeline() = default;
 
 Pipeline::Pipeline(std::vector<geometry::StereoRig> rigs, const SaaParams& params, const MatcherFactory& make_matcher)
     : rigs_(std::move(rigs)), params_(params), temporal_(params.temporal) {
@@ -27,6 +100,7 @@ Pipeline::Pipeline(std::vector<geometry::StereoRig> rigs, const SaaParams& param
     p.min_altitude_m = params_.min_altitude_m;
     predictive_.emplace(rigs_, p);
   }
+  if (matchers_.size() > 1) workers_ = std::make_unique<Workers>(*this, matchers_.size());
 }
 
 Eigen::Isometry3d Pipeline::GridFrame(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& p_WB) {
@@ -41,41 +115,11 @@ std::vector<cv::Mat1f>& Pipeline::Match(const std::vector<StereoImages>& pairs, 
     throw std::invalid_argument("Pipeline: " + std::to_string(pairs.size()) + " image pairs for " +
                                 std::to_string(rigs_.size()) + " rigs");
   }
-  std::vector<cv::Mat1f>& disparities = disparities_;
-  disparities.resize(pairs.size());  // each keeps its storage: Compute reuses a right-sized image
-  // Thread k matches pairs k, k + n, ... with its own matcher, summing its stage times.
-  const size_t n = matchers_.size();
-  auto match = [&](size_t k) {
-    thread_times_[k] = {};
-    for (size_t i = k; i < pairs.size(); i += n) {
-      matchers_[k]->Compute(pairs[i].left, pairs[i].right, disparities[i]);
-      thread_times_[k].census_ms += matchers_[k]->last_times().census_ms;
-      thread_times_[k].match_ms += matchers_[k]->last_times().match_ms;
-    }
-  };
-  if (n == 1) {
-    match(0);
+  disparities_.resize(pairs.size());  // each keeps its storage: Compute reuses a right-sized image
+  if (workers_) {
+    workers_->Run(*this, pairs);
   } else {
-    std::vector<std::exception_ptr> errors(n);
-    std::vector<std::thread> workers;
-    for (size_t k = 1; k < n; ++k) {
-      workers.emplace_back([&, k] {
-        try {
-          match(k);
-        } catch (...) {
-          errors[k] = std::current_exception();
-        }
-      });
-    }
-    try {
-      match(0);
-    } catch (...) {
-      errors[0] = std::current_exception();
-    }
-    for (std::thread& w : workers) w.join();
-    for (const std::exception_ptr& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
+    MatchShare(0, pairs);
   }
   if (times) {
     for (const stereo::StageTimes& t : thread_times_) {
@@ -83,7 +127,16 @@ std::vector<cv::Mat1f>& Pipeline::Match(const std::vector<StereoImages>& pairs, 
       times->match_ms += t.match_ms;
     }
   }
-  return disparities;
+  return disparities_;
+}
+
+void Pipeline::MatchShare(size_t k, const std::vector<StereoImages>& pairs) {
+  thread_times_[k] = {};
+  for (size_t i = k; i < pairs.size(); i += matchers_.size()) {
+    matchers_[k]->Compute(pairs[i].left, pairs[i].right, disparities_[i]);
+    thread_times_[k].census_ms += matchers_[k]->last_times().census_ms;
+    thread_times_[k].match_ms += matchers_[k]->last_times().match_ms;
+  }
 }
 
 const std::vector<Eigen::Vector3d>& Pipeline::PointsInGrid(const std::vector<cv::Mat1f>& disparities,
@@ -102,14 +155,15 @@ const std::vector<Eigen::Vector3d>& Pipeline::PointsInGrid(const std::vector<cv:
   return pts;
 }
 
-Decision Pipeline::Process(const FrameInput& in) {
+const Decision& Pipeline::Process(const FrameInput& in) {
   StageTimes times;
   const std::vector<cv::Mat1f>& disparities = Match(in.pairs, &times);
   return Decide(disparities, in, times);
 }
 
-Decision Pipeline::Decide(const std::vector<cv::Mat1f>& disparities, const FrameInput& in, StageTimes times) {
-  Decision out;
+const Decision& Pipeline::Decide(const std::vector<cv::Mat1f>& disparities, const FrameInput& in,
+                                 StageTimes times) {
+  Decision& out = decision_;
   out.X_WG = GridFrame(in.R_WB, in.p_WB);
 
   Stopwatch clock;
@@ -118,26 +172,26 @@ Decision Pipeline::Decide(const std::vector<cv::Mat1f>& disparities, const Frame
   // Step 2: the OG of this frame and its connected-component filter.
   const double points_ms = clock.Lap();
   grid::GridFrameTimes grid_times;
-  out.grid = grid::BuildGridFrame(points, -in.altitude_m, params_.grid, params_.cc, &grid_times);
+  grid::BuildGridFrame(points, -in.altitude_m, params_.grid, params_.cc, out.grid, cc_work_, &grid_times);
   times.og_ms = points_ms + grid_times.og_ms;
   times.cc_ms = grid_times.cc_ms;
   clock.Restart();
 
   // Frame n-1's G seen from frame n's G (for the ego-motion option).
   const Eigen::Isometry3d X_GnGp = out.X_WG.inverse() * previous_X_WG_;
-  out.temporal = temporal_.Update(out.grid.objects_G, X_GnGp);
+  temporal_.Update(out.grid.objects_G, X_GnGp, out.temporal);
   previous_X_WG_ = out.X_WG;
   times.temporal_ms = clock.Lap();
 
   if (predictive_) {
     // The probable cells (cc.kept and the temporal filter's verdicts share one order).
-    std::vector<int> probable;
+    probable_cells_.clear();
     for (size_t i = 0; i < out.temporal.probable.size(); ++i) {
-      if (out.temporal.probable[i]) probable.push_back(out.grid.cc.kept[i]);
+      if (out.temporal.probable[i]) probable_cells_.push_back(out.grid.cc.kept[i]);
     }
     predict::PredictiveInput pin;
     pin.t_s = in.t_s;
-    pin.probable_cells = probable;
+    pin.probable_cells = probable_cells_;
     pin.layout = &out.grid.grid.layout;
     pin.X_WG = out.X_WG;
     pin.R_WB = in.R_WB;
@@ -146,8 +200,11 @@ Decision Pipeline::Decide(const std::vector<cv::Mat1f>& disparities, const Frame
     pin.waypoint_W = in.waypoint_W;
     pin.altitude_m = in.altitude_m;
     pin.flown_reference = in.flown_reference;
-    out.predictive = predictive_->Step(pin);
+    if (!out.predictive) out.predictive.emplace();
+    predictive_->Step(pin, *out.predictive);
     out.avoid.kind = out.predictive->kind;
+    out.avoid.search_case = 0;
+    out.avoid.threats.clear();
     out.avoid.radius_m = params_.predict.threat.bubble_radius_m;
     out.setpoint_W = out.predictive->setpoint_W;
     out.avoid.setpoint_G = out.X_WG.inverse() * out.setpoint_W;
@@ -158,7 +215,7 @@ Decision Pipeline::Decide(const std::vector<cv::Mat1f>& disparities, const Frame
   const Eigen::Vector3d waypoint_G = out.X_WG.inverse() * in.waypoint_W;
   avoid::AvoidParams avoid_params = params_.avoid;
   avoid_params.floor_z_G = params_.min_altitude_m - in.altitude_m;
-  out.avoid = avoid::DecideAvoid(out.temporal.probable_objects_G, waypoint_G, avoid_params);
+  avoid::DecideAvoid(out.temporal.probable_objects_G, waypoint_G, avoid_params, out.avoid, avoid_work_);
   out.setpoint_W = out.X_WG * out.avoid.setpoint_G;
   times.avoid_ms = clock.Lap();
   out.times = times;

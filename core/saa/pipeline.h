@@ -47,7 +47,8 @@ struct SaaParams {
   predict::PredictiveParams predict;  // the predictive mode's stages (its min_altitude_m is the one above)
   // Pairs matched at once, each thread with its own matcher. 1: all in the calling
   // thread, as a batch of one process per core wants; up to one per pair cuts a single
-  // run's stereo latency. The disparities are the same for any count.
+  // run's stereo latency. The disparities are the same for any count. The pipeline
+  // starts its threads once and keeps them until it is destroyed.
   int threads = 1;
 };
 
@@ -92,11 +93,15 @@ struct Decision {
   StageTimes times;
 };
 
+// Not copyable or movable: its stereo threads work on its own members.
 class Pipeline {
  public:
   // Throws std::invalid_argument for bad parameters (from the stages; threads < 1).
   // make_matcher: the stereo stage; null for the census matcher of params.stereo.
   Pipeline(std::vector<geometry::StereoRig> rigs, const SaaParams& params, const MatcherFactory& make_matcher = nullptr);
+  ~Pipeline();  // joins the stereo threads
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
 
   // Step 1's stereo: one disparity image per pair (kInvalidDisparity where none), the
   // pairs spread over params.threads threads; times sums the stages over the pairs.
@@ -104,9 +109,13 @@ class Pipeline {
   // overwrites them. Callers may edit them in place; clone what is to be kept.
   std::vector<cv::Mat1f>& Match(const std::vector<StereoImages>& pairs, StageTimes* times);
   // The whole frame: Match, then Decide.
-  Decision Process(const FrameInput& in);
-  // Everything after stereo, for given disparities (noise may have been added).
-  Decision Decide(const std::vector<cv::Mat1f>& disparities, const FrameInput& in, StageTimes times = {});
+  const Decision& Process(const FrameInput& in);
+  // Everything after stereo, for given disparities (noise may have been added); reads
+  // no images from in. The decision is the pipeline's own, its vectors reused from
+  // frame to frame: the next Process or Decide overwrites it, so copy what is to be
+  // kept. Once the buffers have met a frame's sizes, a frame allocates nothing (paper
+  // mode; the predictive mode: see PredictiveSaa::Step).
+  const Decision& Decide(const std::vector<cv::Mat1f>& disparities, const FrameInput& in, StageTimes times = {});
   // A dropped frame: the temporal filter skips a slot.
   void SkipFrame() { temporal_.SkipFrame(); }
 
@@ -122,14 +131,23 @@ class Pipeline {
   const tracking::TemporalFilter& temporal() const { return temporal_; }
 
  private:
+  struct Workers;  // the stereo threads 1 .. n-1 (pipeline.cc)
+  // Thread k's share of a Match: pairs k, k + n, ... with matcher k, its times summed.
+  void MatchShare(size_t k, const std::vector<StereoImages>& pairs);
+
   std::vector<geometry::StereoRig> rigs_;
   SaaParams params_;
   std::vector<std::unique_ptr<stereo::StereoMatcher>> matchers_;  // one per stereo thread
   std::vector<stereo::StageTimes> thread_times_;  // each thread's stage times in the last Match
+  std::unique_ptr<Workers> workers_;              // null with one stereo thread
   // Per-frame buffers, sized by the first frame and reused: the disparity images and
   // the point cloud are the largest allocations of a frame (3 x 300 KB, a few MB).
   std::vector<cv::Mat1f> disparities_;   // Match's output, one per pair
   std::vector<Eigen::Vector3d> points_;  // PointsInGrid's output, in G [m]
+  Decision decision_;                    // Decide's output
+  grid::CcWorkspace cc_work_;
+  avoid::AvoidWorkspace avoid_work_;
+  std::vector<int> probable_cells_;      // predictive mode: the probable ROI cells
   tracking::TemporalFilter temporal_;
   std::optional<predict::PredictiveSaa> predictive_;  // predictive mode only
   Eigen::Isometry3d previous_X_WG_ = Eigen::Isometry3d::Identity();  // G of frame n-1
