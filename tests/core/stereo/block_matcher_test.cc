@@ -292,6 +292,56 @@ TEST(CensusMatcher, RepetitiveTextureFailsUniqueness) {
 // whose random cost curves, small and uneven, pass the uniqueness and left-right
 // checks now and then, at random disparities. Their best cost sits near the curve's
 // mean, so the mean-cost test rejects them; the textured plane keeps its estimates.
+// The mean-cost test against its definition, from the aggregated costs: with the other
+// checks off and integer disparities, a pixel is its lowest-d winner exactly when that
+// winner costs at most ratio x the mean over the pixel's feasible disparities (d <= x - m
+// on the border), and, on the border, lies below the limit x - m. Every kernel path.
+TEST(CensusMatcher, MeanCostTestMatchesItsDefinitionFromTheCosts) {
+  std::mt19937 rng(43);
+  const int w = 200, h = 40;
+  cv::Mat1b left = RandomImage(w, h, rng), right(h, w);
+  // The left half a noisy shift of the left image, the right half unrelated: its
+  // winners lie near the curve's random level, around the limit.
+  std::uniform_int_distribution<int> noise(-25, 25), grey(0, 255);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      right(y, x) = x < w / 2 ? cv::saturate_cast<uint8_t>(left(y, x + 6) + noise(rng))
+                              : static_cast<uint8_t>(grey(rng));
+  for (const SimdPath path : {SimdPath::kScalar, SimdPath::kAvx2, SimdPath::kAvx512}) {
+    if (!SimdPathSupported(path)) continue;
+    MatcherParams p;
+    p.lr_check = p.texture_check = p.uniqueness_check = false;
+    p.subpixel = SubpixelFit::kNone;
+    p.mean_cost_ratio = 0.8;
+    p.simd = path;
+    CensusMatcher matcher(p);
+    const cv::Mat1f disparity = matcher.Compute(left, right);
+    const int m = Margin(p), D = p.num_disparities;
+    int valid = 0, rejected = 0;
+    for (const int y : {m, h / 2, h - 1 - m}) {
+      const cv::Mat costs = matcher.AggregatedCostsOfRow(left, right, y);
+      for (int x = m; x <= w - 1 - m; ++x) {
+        const int d_max = std::min(D - 1, x - m);
+        int best_d = 0;
+        uint32_t sum = 0;
+        for (int d = 0; d <= d_max; ++d) {
+          const uint16_t c = costs.at<uint16_t>(d, x);
+          sum += c;
+          if (c < costs.at<uint16_t>(best_d, x)) best_d = d;
+        }
+        const double best = costs.at<uint16_t>(best_d, x);
+        const bool keep = best * (d_max + 1) <= p.mean_cost_ratio * sum &&
+                          (x >= m + D - 1 || best_d != x - m);
+        const float expected = keep ? static_cast<float>(best_d) : kInvalidDisparity;
+        EXPECT_EQ(disparity(y, x), expected) << SimdPathName(path) << " y " << y << " x " << x;
+        (keep ? valid : rejected)++;
+      }
+    }
+    EXPECT_GT(valid, 50) << SimdPathName(path);  // both outcomes occur
+    EXPECT_GT(rejected, 50) << SimdPathName(path);
+  }
+}
+
 TEST(CensusMatcher, MeanCostRejectsNoiseOnClippedBlack) {
   SceneParams s;
   s.seed = 15;
@@ -453,6 +503,43 @@ TEST_P(MatcherPath, EqualsScalarPathBitForBitOnSyntheticScenes) {
         CensusMatcher simd_dense(p);
         ExpectIdentical(scalar_dense.Compute(pairs[i].left, pairs[i].right),
                         simd_dense.Compute(pairs[i].left, pairs[i].right), what + " dense");
+      }
+    }
+  }
+}
+
+// The mean-cost test and the border columns' reduced range, which the kernels fold into
+// their winner passes (the border's curve sum less its infeasible lanes): ratios that put
+// many pixels at the limit, on a noisy shifted pair, at each D, with the border estimated
+// or not and each uniqueness rival.
+TEST_P(MatcherPath, EqualsScalarPathBitForBitAroundTheMeanCostLimit) {
+  std::mt19937 rng(41);
+  for (const int num_disparities : {64, 128, 256}) {
+    const int w = num_disparities + 120, h = 48;
+    cv::Mat1b left = RandomImage(w, h, rng), right(h, w);
+    std::uniform_int_distribution<int> noise(-20, 20);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        right(y, x) = cv::saturate_cast<uint8_t>(left(y, std::min(w - 1, x + 5)) + noise(rng));
+    for (const double ratio : {0.5, 0.7, 0.8, 0.9, 1.0}) {
+      for (int variant = 0; variant < 3; ++variant) {
+        MatcherParams p;
+        p.num_disparities = num_disparities;
+        p.mean_cost_ratio = ratio;
+        p.border_reduced_range = variant != 0;
+        p.uniqueness_basin = variant == 2;
+        p.simd = SimdPath::kScalar;
+        CensusMatcher scalar(p);
+        p.simd = GetParam();
+        CensusMatcher simd(p);
+        const cv::Mat1f a = scalar.Compute(left, right);
+        std::string what = std::to_string(num_disparities);
+        what += " disparities, ratio " + std::to_string(ratio);
+        what += ", variant " + std::to_string(variant);
+        ExpectIdentical(a, simd.Compute(left, right), what);
+        if (ratio == 0.8) {
+          EXPECT_GT(cv::countNonZero(a > 0), 100) << what;  // not vacuous
+        }
       }
     }
   }
