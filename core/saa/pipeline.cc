@@ -27,9 +27,15 @@ struct Pipeline::Workers {
   std::vector<std::thread> threads;
 
   Workers(Pipeline& pipe, size_t n) : errors(n) {
-    for (size_t k = 1; k < n; ++k) threads.emplace_back([this, &pipe, k] { Loop(pipe, k); });
+    try {
+      for (size_t k = 1; k < n; ++k) threads.emplace_back([this, &pipe, k] { Loop(pipe, k); });
+    } catch (...) {
+      Stop();  // the threads already started, before the error leaves the constructor
+      throw;
+    }
   }
-  ~Workers() {
+  ~Workers() { Stop(); }
+  void Stop() {
     {
       const std::lock_guard<std::mutex> lock(mutex);
       stop = true;
