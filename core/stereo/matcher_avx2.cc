@@ -25,7 +25,10 @@ SAA_AVX2 inline void Store(void* p, __m256i v) { _mm256_storeu_si256(static_cast
 
 // AddCostRowScalar for D = 64 K and Q 16-bit code words: 4K registers of 16 lanes.
 template <int K, int Q>
-SAA_AVX2 void AddCostRowAvx2K(const RowJob& job, int yy) {
+SAA_AVX2 void AddCostRowAvx2K(const RowJob& job_ref, int yy) {
+  // A copy the stores cannot alias (they are bytes and words, which may alias anything):
+  // through the reference, the compiler reloads the job's fields after every store.
+  const RowJob job = job_ref;
   constexpr int D = 64 * K;
   constexpr int N = 4 * K;  // registers of 16 x uint16
   const int planes = job.left->num_planes;
@@ -110,7 +113,8 @@ SAA_AVX2 inline uint16_t MinLane(const __m256i* v) {
 // WinnersScalar with the aggregated costs of column x in 4K registers, and the
 // right winners as a vector of running minima shifted by one lane per column.
 template <int K>
-SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
+SAA_AVX2 void WinnersAvx2K(const RowJob& job_ref) {
+  const RowJob job = job_ref;  // a copy the stores cannot alias (see AddCostRowAvx2K)
   constexpr int D = 64 * K;
   constexpr int N = 4 * K;  // registers of 16 x uint16
   const int r = job.radius;
@@ -119,6 +123,7 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
   const __m256i inf = _mm256_set1_epi16(static_cast<short>(kInfeasibleCost));
   const __m256i none = _mm256_set1_epi16(-1);
   const __m256i lane = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m256i ones = _mm256_set1_epi16(1);
   __m256i jvec[N], dvec[N], A[N], M[N], I[N];
   for (int g = 0; g < N; ++g) {
     jvec[g] = _mm256_add_epi16(lane, _mm256_set1_epi16(static_cast<short>(16 * g)));
@@ -146,7 +151,7 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
       for (int g = 0; g < N; ++g) Am[g] = A[g];
     }
     for (int g = 0; g < N; ++g) Store(job.row_costs + static_cast<size_t>(x) * D + 16 * g, Am[g]);
-    if (x >= job.x_out) {
+    if (x >= job.x_win) {
       const uint16_t best = MinLane<N>(Am);
       const __m256i bvec = _mm256_set1_epi16(static_cast<short>(best));
       // Highest lane equal to the minimum = lowest d; two mask bits per lane,
@@ -164,6 +169,16 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
       }
       job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
       job.best_cost[x] = best;
+      if (job.mean_cost) {
+        // Costs (kInfeasibleCost included) are below 0x8000, so vpmaddwd's signed pair
+        // sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
+        __m256i sum = _mm256_madd_epi16(Am[0], ones);
+        for (int g = 1; g < N; ++g) sum = _mm256_add_epi32(sum, _mm256_madd_epi16(Am[g], ones));
+        __m128i s4 = _mm_add_epi32(_mm256_castsi256_si128(sum), _mm256_extracti128_si256(sum, 1));
+        s4 = _mm_add_epi32(s4, _mm_unpackhi_epi64(s4, s4));
+        s4 = _mm_add_epi32(s4, _mm_shuffle_epi32(s4, 1));
+        job.mean_ok[x] = MeanCostOfColumn(job, x, best, static_cast<uint32_t>(_mm_cvtsi128_si32(s4)));
+      }
     }
     if (job.lr) {
       // M_x[j] = min(M_{x-1}[j + 1], A_x[j]); ties keep the older, lower d.
@@ -183,7 +198,7 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
   }
   // Second pass, from the stored costs: neighbours of the winner and the
   // second-best cost (columns independent, so their reductions overlap).
-  for (int x = job.x_out; x <= job.x_end; ++x) {
+  for (int x = job.x_win; x <= job.x_end; ++x) {
     const uint16_t* a = job.row_costs + static_cast<size_t>(x) * D;
     const int jbest = D - 1 - job.best_d[x];
     job.cost_minus[x] = jbest + 1 < D ? a[jbest + 1] : kInfeasibleCost;
@@ -192,7 +207,8 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job) {
       // For an integer cost, second > f * best <=> no lane outside jbest-1 ..
       // jbest+1 costs <= floor(f * best) = thr. Costs are below 0x8000, so a
       // signed compare with thr + 1 tests it; the lanes at or under thr are
-      // counted, and those inside the excluded three taken off.
+      // counted, and those inside the excluded three taken off. Infeasible lanes
+      // (border columns) are above thr.
       const double limit = std::floor(job.unique_factor * job.best_cost[x]);
       const int thr = static_cast<int>(std::min(limit, kInfeasibleCost - 1.0));
       const __m256i thr1 = _mm256_set1_epi16(static_cast<short>(thr + 1));
@@ -265,7 +281,8 @@ void WinnersAvx2(const RowJob& job) {
 // FinishRowScalar, 8 pixels at a time with the same integer and float
 // operations, so the results are bit-identical; the last partial block by
 // FinishPixel itself.
-SAA_AVX2 void FinishRowAvx2(const RowJob& job) {
+SAA_AVX2 void FinishRowAvx2(const RowJob& job_ref) {
+  const RowJob job = job_ref;  // a copy the stores cannot alias (see AddCostRowAvx2K)
   const int r = job.radius;
   const __m256i none = _mm256_set1_epi32(kInfeasibleCost);
   const __m256i zero = _mm256_setzero_si256();
@@ -273,7 +290,7 @@ SAA_AVX2 void FinishRowAvx2(const RowJob& job) {
   const __m256 invalid = _mm256_set1_ps(kInvalidDisparity);
   const __m256i min_sum = _mm256_set1_epi32(job.texture_min_sum - 1);  // sum > min - 1
   const __m256i max_diff = _mm256_set1_epi32(job.lr_max_diff + 1);     // |diff| < max + 1
-  int x = job.x_out;
+  int x = job.x_win;
   for (; x + 7 <= job.x_end; x += 8) {
     const auto load8x16 = [](const void* p) {
       return _mm_loadu_si128(static_cast<const __m128i*>(p));
@@ -298,9 +315,15 @@ SAA_AVX2 void FinishRowAvx2(const RowJob& job) {
           _mm_loadl_epi64(reinterpret_cast<const __m128i*>(job.mean_ok + x)));
       ok = _mm256_andnot_si256(_mm256_cmpeq_epi32(u, zero), ok);
     }
+    const __m256i xs = _mm256_add_epi32(_mm256_set1_epi32(x), iota);
+    if (x < job.x_out) {  // border winners at the limit d = x - m
+      const __m256i border = _mm256_cmpgt_epi32(_mm256_set1_epi32(job.x_out), xs);
+      const __m256i limit = _mm256_cmpeq_epi32(d, _mm256_sub_epi32(xs, _mm256_set1_epi32(job.margin)));
+      ok = _mm256_andnot_si256(_mm256_and_si256(border, limit), ok);
+    }
     if (job.lr_check) {
       // right_d[x - d] as 32 bits at 2-byte steps, sign-extended from the low half.
-      const __m256i at = _mm256_sub_epi32(_mm256_add_epi32(_mm256_set1_epi32(x), iota), d);
+      const __m256i at = _mm256_sub_epi32(xs, d);
       __m256i dr = _mm256_i32gather_epi32(reinterpret_cast<const int*>(job.right_d), at, 2);
       dr = _mm256_srai_epi32(_mm256_slli_epi32(dr, 16), 16);
       ok = _mm256_andnot_si256(_mm256_cmpgt_epi32(zero, dr), ok);  // dr >= 0

@@ -25,6 +25,36 @@ alignas(64) constexpr int32_t kIota32[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 1
 SAA_AVX512 inline __m256i Lo256(__m512i v) { return _mm512_maskz_extracti64x4_epi64(0xFF, v, 0); }
 SAA_AVX512 inline __m256i Hi256(__m512i v) { return _mm512_maskz_extracti64x4_epi64(0xFF, v, 1); }
 
+// The column loop of AddCostRowAvx512K, the old row's subtraction (kOld) decided per
+// row. The pointers come as arguments: read through the job, the compiler reloads
+// them after every store (they might alias).
+template <int K, int Q, bool kOld>
+SAA_AVX512 void CostColumnsAvx512(const uint32_t* left_splat, const uint16_t* right_words,
+                                  uint16_t* col_sums, uint16_t* slot, int c0, int c1, int ws) {
+  constexpr int D = 64 * K;
+  constexpr int N = 2 * K;  // registers of 32 x uint16
+  for (int c = c0; c <= c1; ++c) {
+    __m512i acc[N];
+    for (int g = 0; g < N; ++g) acc[g] = _mm512_setzero_si512();
+    for (int q = 0; q < Q; ++q) {
+      const __m512i l =
+          _mm512_set1_epi32(static_cast<int>(left_splat[static_cast<size_t>(q) * ws + (c - c0)]));
+      const uint16_t* rq = right_words + static_cast<size_t>(q) * ws + (c - c0);
+      for (int g = 0; g < N; ++g)
+        acc[g] = _mm512_add_epi16(
+            acc[g], _mm512_popcnt_epi16(_mm512_xor_si512(l, _mm512_loadu_si512(rq + 32 * g))));
+    }
+    uint16_t* s = slot + static_cast<size_t>(c) * D;
+    uint16_t* cs = col_sums + static_cast<size_t>(c) * D;
+    for (int g = 0; g < N; ++g) {
+      const __m512i old = kOld ? _mm512_loadu_si512(s + 32 * g) : _mm512_setzero_si512();
+      _mm512_storeu_si512(s + 32 * g, acc[g]);
+      _mm512_storeu_si512(cs + 32 * g, _mm512_add_epi16(_mm512_loadu_si512(cs + 32 * g),
+                                                        _mm512_sub_epi16(acc[g], old)));
+    }
+  }
+}
+
 // AVX-512 AddCostRowScalar. Two code bytes make one 16-bit word, so one
 // vpopcntw (BITALG) counts 16 bits of 32 disparities and the sums need no
 // widening; the left word is splatted to 32 bits so the broadcast folds into
@@ -32,7 +62,6 @@ SAA_AVX512 inline __m256i Hi256(__m512i v) { return _mm512_maskz_extracti64x4_ep
 template <int K, int Q>
 SAA_AVX512 void AddCostRowAvx512K(const RowJob& job, int yy) {
   constexpr int D = 64 * K;
-  constexpr int N = 2 * K;  // registers of 32 x uint16
   constexpr int words = Q;  // 16-bit words per census code
   const int planes = job.left->num_planes;
   const int c0 = job.x_begin - job.radius;
@@ -55,26 +84,10 @@ SAA_AVX512 void AddCostRowAvx512K(const RowJob& job, int yy) {
   }
   uint16_t* slot = RingSlot(job, yy);
   const bool has_old = yy - job.ring_rows >= job.first_row;  // else the slot is stale
-  for (int c = c0; c <= c1; ++c) {
-    __m512i acc[N];
-    for (int g = 0; g < N; ++g) acc[g] = _mm512_setzero_si512();
-    for (int q = 0; q < words; ++q) {
-      const __m512i l = _mm512_set1_epi32(
-          static_cast<int>(job.left_splat[static_cast<size_t>(q) * ws + (c - c0)]));
-      const uint16_t* rq = job.right_words + static_cast<size_t>(q) * ws + (c - c0);
-      for (int g = 0; g < N; ++g)
-        acc[g] = _mm512_add_epi16(
-            acc[g], _mm512_popcnt_epi16(_mm512_xor_si512(l, _mm512_loadu_si512(rq + 32 * g))));
-    }
-    uint16_t* s = slot + static_cast<size_t>(c) * D;
-    uint16_t* cs = job.col_sums + static_cast<size_t>(c) * D;
-    for (int g = 0; g < N; ++g) {
-      const __m512i old = has_old ? _mm512_loadu_si512(s + 32 * g) : _mm512_setzero_si512();
-      _mm512_storeu_si512(s + 32 * g, acc[g]);
-      _mm512_storeu_si512(cs + 32 * g, _mm512_add_epi16(_mm512_loadu_si512(cs + 32 * g),
-                                                        _mm512_sub_epi16(acc[g], old)));
-    }
-  }
+  if (has_old)
+    CostColumnsAvx512<K, Q, true>(job.left_splat, job.right_words, job.col_sums, slot, c0, c1, ws);
+  else
+    CostColumnsAvx512<K, Q, false>(job.left_splat, job.right_words, job.col_sums, slot, c0, c1, ws);
 }
 
 // Minimum over the 32 * N unsigned 16-bit lanes of v.
@@ -86,6 +99,15 @@ SAA_AVX512 inline uint16_t MinLane(const __m512i* v) {
   const __m128i m128 =
       _mm_min_epu16(_mm256_castsi256_si128(m256), _mm256_extracti128_si256(m256, 1));
   return static_cast<uint16_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(m128)) & 0xFFFF);
+}
+
+// Sum of the 16 32-bit lanes of v (_mm512_reduce_add_epi32 trips the warning above).
+SAA_AVX512 inline uint32_t SumLanes32(__m512i v) {
+  const __m256i s256 = _mm256_add_epi32(Lo256(v), Hi256(v));
+  __m128i s = _mm_add_epi32(_mm256_castsi256_si128(s256), _mm256_extracti128_si256(s256, 1));
+  s = _mm_add_epi32(s, _mm_unpackhi_epi64(s, s));
+  s = _mm_add_epi32(s, _mm_shuffle_epi32(s, 1));
+  return static_cast<uint32_t>(_mm_cvtsi128_si32(s));
 }
 
 // Lane j of the 32 * N lanes of v, moved in registers: reading it back from a
@@ -103,7 +125,10 @@ SAA_AVX512 inline uint16_t LaneOf(const __m512i* v, int j) {
 
 // AVX-512 WinnersScalar: the aggregated costs of column x live in 2K registers.
 template <int K>
-SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
+SAA_AVX512 void WinnersAvx512K(const RowJob& job_ref) {
+  // A copy the stores cannot alias (they are bytes and words, which may alias anything):
+  // through the reference, the compiler reloads the job's fields after every store.
+  const RowJob job = job_ref;
   constexpr int D = 64 * K;
   constexpr int N = 2 * K;  // registers of 32 x uint16
   const int r = job.radius;
@@ -112,6 +137,7 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
   const __m512i inf = _mm512_set1_epi16(static_cast<short>(kInfeasibleCost));
   const __m512i none = _mm512_set1_epi16(-1);
   const __m512i two = _mm512_set1_epi16(2);  // exclusion half-width + 1
+  const __m512i ones = _mm512_set1_epi16(1);
   alignas(64) uint16_t lanes[32];
   for (int i = 0; i < 32; ++i) lanes[i] = static_cast<uint16_t>(i);
   const __m512i lane = _mm512_load_si512(lanes);
@@ -145,7 +171,7 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
     }
     for (int g = 0; g < N; ++g)
       _mm512_storeu_si512(job.row_costs + static_cast<size_t>(x) * D + 32 * g, Am[g]);
-    if (x >= job.x_out) {
+    if (x >= job.x_win) {
       const uint16_t best = MinLane<N>(Am);
       const __m512i bvec = _mm512_set1_epi16(static_cast<short>(best));
       // Highest lane equal to the minimum = lowest d; 64 lanes per step, so for
@@ -161,6 +187,13 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
       }
       job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
       job.best_cost[x] = best;
+      if (job.mean_cost) {
+        // Costs (kInfeasibleCost included) are below 0x8000, so vpmaddwd's signed pair
+        // sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
+        __m512i sum = _mm512_madd_epi16(Am[0], ones);
+        for (int g = 1; g < N; ++g) sum = _mm512_add_epi32(sum, _mm512_madd_epi16(Am[g], ones));
+        job.mean_ok[x] = MeanCostOfColumn(job, x, best, SumLanes32(sum));
+      }
     }
     if (job.lr) {
       // M_x[j] = min(M_{x-1}[j + 1], A_x[j]); ties keep the older, lower d.
@@ -182,7 +215,7 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
   // Second pass, from the stored costs: neighbours of the winner and the
   // second-best cost. Apart from the running sum above, columns are independent
   // here, so the out-of-order core overlaps their long reduction chains.
-  for (int x = job.x_out; x <= job.x_end; ++x) {
+  for (int x = job.x_win; x <= job.x_end; ++x) {
     __m512i Am[N];
     for (int g = 0; g < N; ++g)
       Am[g] = _mm512_loadu_si512(job.row_costs + static_cast<size_t>(x) * D + 32 * g);
@@ -192,7 +225,7 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
     if (job.unique) {
       // For an integer cost, second > f * best <=> no lane outside jbest-1 ..
       // jbest+1 costs <= floor(f * best): a compare, no second reduction. The
-      // cap keeps infeasible lanes out (none exist for x >= x_out).
+      // cap keeps infeasible lanes (border columns) out.
       const double limit = std::floor(job.unique_factor * job.best_cost[x]);
       const __m512i thr =
           _mm512_set1_epi16(static_cast<short>(std::min(limit, kInfeasibleCost - 1.0)));
@@ -220,13 +253,15 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job) {
 
 // AVX-512 FinishRowScalar, 16 pixels at a time with the same integer and
 // float operations, so the results are bit-identical.
-SAA_AVX512 void FinishRowAvx512(const RowJob& job) {
+SAA_AVX512 void FinishRowAvx512(const RowJob& job_ref) {
+  const RowJob job = job_ref;  // a copy the stores cannot alias (see WinnersAvx512K)
   const int r = job.radius;
   // All lanes: the zero-masked intrinsics avoid GCC 12's false -Wmaybe-uninitialized.
   constexpr __mmask16 kAll = 0xFFFF;
   const __m512i none = _mm512_set1_epi32(kInfeasibleCost);
   const __m512 invalid = _mm512_set1_ps(kInvalidDisparity);
-  for (int x = job.x_out; x <= job.x_end; x += 16) {
+  const __m512i iota = _mm512_load_si512(kIota32);
+  for (int x = job.x_win; x <= job.x_end; x += 16) {
     const __mmask16 lanes =
         static_cast<__mmask16>(job.x_end - x >= 15 ? 0xFFFF : (1u << (job.x_end - x + 1)) - 1);
     const __m512i d =
@@ -252,10 +287,13 @@ SAA_AVX512 void FinishRowAvx512(const RowJob& job) {
       ok &= _mm512_test_epi32_mask(
           _mm512_maskz_cvtepu8_epi32(kAll, _mm_maskz_loadu_epi8(lanes, job.mean_ok + x)),
           _mm512_set1_epi32(0xFF));
+    const __m512i xs = _mm512_add_epi32(_mm512_set1_epi32(x), iota);
+    if (x < job.x_out)  // border winners at the limit d = x - m
+      ok &= ~(_mm512_cmplt_epi32_mask(xs, _mm512_set1_epi32(job.x_out)) &
+              _mm512_cmpeq_epi32_mask(d, _mm512_sub_epi32(xs, _mm512_set1_epi32(job.margin))));
     if (job.lr_check) {
       // right_d[x - d], read as 32 bits at 2-byte steps and sign-extended.
-      const __m512i at =
-          _mm512_sub_epi32(_mm512_add_epi32(_mm512_set1_epi32(x), _mm512_load_si512(kIota32)), d);
+      const __m512i at = _mm512_sub_epi32(xs, d);
       __m512i dr = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), lanes, at, job.right_d, 2);
       dr = _mm512_maskz_srai_epi32(kAll, _mm512_maskz_slli_epi32(kAll, dr, 16), 16);
       ok &= _mm512_cmpge_epi32_mask(dr, _mm512_setzero_si512());
