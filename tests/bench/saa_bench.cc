@@ -2,11 +2,15 @@
 //   saa/frame         Algorithm 1 for one frame of three rendered pairs, stereo included;
 //   saa/after_stereo  the same from disparities to decision (reprojection, OG, CC,
 //                     temporal filter, avoid);
-//   sim/closed_loop_rtf  tree_approach in closed loop on one core (10 Hz, six views).
+//   sim/closed_loop_rtf  tree_approach in closed loop on one core (10 Hz, six views);
+//   sim/closed_loop_rtf_predictive, sim/throw_rtf_predictive  the same with the predictive
+//                     SAA, and thrown_box with it (20 Hz).
 // Goals (reported, not asserted): after_stereo <= 1 ms; frame <= 3 x census_bm + 1 ms,
 // with census_bm measured here on the same pairs (target_ms, ratio_vs_target);
 // closed-loop real-time factor >= 3.
 #include <chrono>
+#include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -92,8 +96,10 @@ void SaaAfterStereo(benchmark::State& state) {
 }
 BENCHMARK(SaaAfterStereo)->Name("saa/after_stereo")->Unit(benchmark::kMillisecond);
 
-void ClosedLoopRtf(benchmark::State& state) {
-  const saa::sim::Scenario sc = saa::sim::LoadScenario(kSrc + "/scenarios/tree_approach.yaml");
+// One scenario in closed loop, with overrides (`--set` form), on the calling core.
+void ClosedLoopRtf(benchmark::State& state, const std::string& scenario,
+                   const std::vector<std::string>& sets) {
+  const saa::sim::Scenario sc = saa::sim::LoadScenario(kSrc + "/scenarios/" + scenario, sets);
   double sim_s = 0, wall_s = 0;
   nlohmann::json last;
   for (auto _ : state) {
@@ -105,11 +111,19 @@ void ClosedLoopRtf(benchmark::State& state) {
     last = r.metrics;
   }
   state.counters["real_time_factor"] = sim_s / wall_s;
-  for (const char* stage : {"render", "census", "match", "og"}) {
+  for (const char* stage : {"render", "census", "match", "og", "avoid"}) {
     state.counters[std::string(stage) + "_p50_ms"] = last["timing_ms"][stage]["p50"].get<double>();
   }
+  state.counters["avoid_p95_ms"] = last["timing_ms"]["avoid"]["p95"].get<double>();
 }
-BENCHMARK(ClosedLoopRtf)->Name("sim/closed_loop_rtf")->Unit(benchmark::kSecond)->Iterations(1);
+// The paper's SAA at 10 Hz, and the predictive one at 10 Hz (tree) and 20 Hz (throw):
+// what the predictive stages cost in real-time factor ("avoid" is all of them).
+BENCHMARK_CAPTURE(ClosedLoopRtf, paper, "tree_approach.yaml", {})
+    ->Name("sim/closed_loop_rtf")->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(ClosedLoopRtf, predictive, "tree_approach.yaml", {"saa.mode=predictive"})
+    ->Name("sim/closed_loop_rtf_predictive")->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK_CAPTURE(ClosedLoopRtf, throw_predictive, "thrown_box.yaml", {"saa.mode=predictive"})
+    ->Name("sim/throw_rtf_predictive")->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 
