@@ -149,7 +149,7 @@ class Run:
 
     @property
     def group(self):
-        """(scenario, config, saa) as stats.json groups it (sim/campaign_stats.cc): saa 'on' or 'off'
+        """(scenario, config, saa) as stats.json groups it (sim/campaign/group_stats.cc): saa 'on' or 'off'
         from saa_enabled, else from batch.twin."""
         config = self.batch.get("config") if isinstance(self.batch.get("config"), str) else ""
         enabled = self.metrics.get("saa_enabled")

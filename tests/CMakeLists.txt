@@ -1,20 +1,24 @@
 # Every tests/**/X_test.cc is one GoogleTest program. Tests under tests/core/<sub>/
-# link only saa_core_<sub>, tests under tests/sim/render/ only the renderer, so each
-# part is tested on its own; the rest link the whole simulator library.
+# link only saa_core_<sub>, tests under tests/sim/<layer>/ only saa_sim_<layer> (and
+# what lies below it), so each part is tested on its own.
 # Benchmarks are tests/bench/X_bench.cc, built to build/bench/.
 include(GoogleTest)
 file(GLOB_RECURSE SAA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 # The long closed-loop flights (whole scenarios with cameras) are labelled, so the
 # sanitized stage of scripts/test can leave them out; there they are not even built
 # unless SAA_SANITIZE_CLOSED_LOOP (scripts/test sets it when they are to run).
-set(SAA_CLOSED_LOOP_TESTS sim_saa_closed_loop_test sim_saa_predictive_test sim_closed_loop_test
-                          sim_explore_test)
+set(SAA_CLOSED_LOOP_TESTS sim_loop_saa_closed_loop_test sim_loop_saa_predictive_test sim_loop_closed_loop_test
+                          sim_loop_exploration_test)
 option(SAA_SANITIZE_CLOSED_LOOP "With SAA_SANITIZE: also build the closed_loop test programs" OFF)
 # Tests whose own code is the work (brute-force oracles over many cases): with the
 # sanitizers they stay at -O1 like the libraries; at -O0 the mixer's vertex
 # enumeration alone ran 200 s.
 set(SAA_ORACLE_TESTS core_control_mixer_n_test core_predict_evasion_test
                      core_mapping_voxel_filter_test)
+# Tests of a lower layer that check it in a flown run (an encounter meeting its CPA,
+# the taxonomy of a flight, every metric a run writes) also link the loop.
+set(SAA_FLYING_TESTS sim_campaign_metric_registry_test sim_saa_taxonomy_test sim_world_encounter_test
+                     sim_world_perturbation_test sim_world_vehicle_load_test)
 foreach(src IN LISTS SAA_TESTS)
   file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
   string(REGEX REPLACE "\\.cc$" "" name ${rel})
@@ -25,10 +29,13 @@ foreach(src IN LISTS SAA_TESTS)
   add_executable(${name} ${src})
   if(rel MATCHES "^core/([a-z_]+)/")
     set(lib saa_core_${CMAKE_MATCH_1})
-  elseif(rel MATCHES "^sim/render/")
-    set(lib saa_sim_render)
+  elseif(rel MATCHES "^sim/([a-z_]+)/")
+    set(lib saa_sim_${CMAKE_MATCH_1})
   else()
-    set(lib saa_simlib)
+    message(FATAL_ERROR "${rel}: a test lives in the folder that mirrors its source's")
+  endif()
+  if(name IN_LIST SAA_FLYING_TESTS)
+    list(APPEND lib saa_sim_loop)
   endif()
   target_link_libraries(${name} PRIVATE ${lib} opencv_calib3d opencv_imgcodecs GTest::gtest_main)
   if(SAA_SANITIZE AND NOT name IN_LIST SAA_ORACLE_TESTS)
@@ -58,10 +65,19 @@ endif()
 foreach(src IN LISTS SAA_BENCHES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE saa_simlib opencv_calib3d benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE saa_sim_loop saa_sim_campaign opencv_calib3d benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE SAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
+
+# --- Layers ---------------------------------------------------------------------
+# The includes of sim/ and core/ against the layers their CMakeLists declare
+# (tests/layers_test.py); the second test plants an upward include in a copy of the
+# tree and must see it reported with its file and line.
+add_test(NAME layers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layers_planted
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR} --planted)
+set_tests_properties(layers layers_planted PROPERTIES LABELS unit)
 
 # --- Report ----------------------------------------------------------------------
 # scripts/report's page in headless Chromium: a short batch with diagnostic images,

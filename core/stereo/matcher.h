@@ -1,7 +1,7 @@
 // The stereo stage's seam: a rectified grey pair to a disparity image of the left
 // view (core/stereo/disparity.h). The census block matcher (block_matcher.h) is the
 // pipeline's own; the simulator adds OpenCV's StereoBM and StereoSGBM behind the
-// same interface (sim/opencv_matchers.h) for side-by-side closed-loop comparisons.
+// same interface (sim/saa/opencv_matchers.h) for side-by-side closed-loop comparisons.
 #pragma once
 
 #include <opencv2/core.hpp>

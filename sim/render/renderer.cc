@@ -9,7 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "sim/errors.h"
+#include "sim/base/errors.h"
 #include "sim/render/gl_context.h"
 
 namespace saa::sim {

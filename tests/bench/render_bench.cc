@@ -1,6 +1,6 @@
 // Off-screen render cost: one 320x240 camera view, and one
 // perception frame (a scene update and the six stereo views, gray only); and the
-// failure taxonomy's visibility rays (sim/taxonomy.h) for the three left views of a
+// failure taxonomy's visibility rays (sim/saa/taxonomy.h) for the three left views of a
 // frame, against that frame's rendering timed in the same loop (ratio_vs_frame).
 // The world is inline for now: a ground plane with 1 m render grid spacing and
 // procedurally textured trees and crates around the drone.
@@ -21,8 +21,8 @@
 
 #include "sim/render/gl_context.h"
 #include "sim/render/renderer.h"
-#include "sim/render/rig_discovery.h"
-#include "sim/taxonomy.h"
+#include "sim/world/rig_discovery.h"
+#include "sim/saa/taxonomy.h"
 
 namespace saa::sim {
 namespace {

@@ -16,10 +16,10 @@
 
 #include "core/saa/pipeline.h"
 #include "sim/render/renderer.h"
-#include "sim/render/rig_discovery.h"
-#include "sim/runner.h"
-#include "sim/scenario.h"
-#include "sim/world.h"
+#include "sim/world/rig_discovery.h"
+#include "sim/loop/runner.h"
+#include "sim/scenario/scenario.h"
+#include "sim/world/world.h"
 
 namespace {
 

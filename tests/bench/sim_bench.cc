@@ -5,8 +5,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "sim/runner.h"
-#include "sim/scenario.h"
+#include "sim/loop/runner.h"
+#include "sim/scenario/scenario.h"
 
 namespace {
 

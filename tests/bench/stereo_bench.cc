@@ -30,7 +30,7 @@
 
 #include "core/stereo/block_matcher.h"
 #include "core/stereo/score.h"
-#include "sim/noise.h"
+#include "sim/saa/noise.h"
 #include "tests/bench/tree_frames.h"
 
 namespace {

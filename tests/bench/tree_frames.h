@@ -12,8 +12,8 @@
 
 #include "core/stereo/reproject.h"
 #include "sim/render/renderer.h"
-#include "sim/render/rig_discovery.h"
-#include "sim/world.h"
+#include "sim/world/rig_discovery.h"
+#include "sim/world/world.h"
 
 namespace saa::bench {
 

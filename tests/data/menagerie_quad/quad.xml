@@ -6,7 +6,7 @@
      with a ctrlrange but no ctrllimited (autolimits); a keyframe sized for this model
      alone; an <option> with air density and viscosity; a light that tracks the body;
      no stereo cameras. The simulator must compose it with any world, from any working
-     directory (tests/sim/vehicle_load_test.cc). -->
+     directory (tests/sim/world/vehicle_load_test.cc). -->
 <mujoco model="Test Quad">
   <compiler autolimits="true" assetdir="assets"/>
 

@@ -1,6 +1,6 @@
 # Hover in a gusty wind with an erroneous state estimate: every perturb: key in use.
 # The metric registry's source of metrics.json `perturb`, and the base of
-# tests/sim/perturb_test.cc.
+# tests/sim/world/perturbation_test.cc.
 name: perturbed_hover
 world: ../../../models/worlds/empty.xml
 vehicle: ../../../models/m100.yaml

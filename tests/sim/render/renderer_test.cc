@@ -9,8 +9,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/geometry/camera.h"
-#include "sim/errors.h"
-#include "sim/render/rig_discovery.h"
+#include "sim/base/errors.h"
+#include "sim/world/rig_discovery.h"
 #include "tests/sim/render/test_models.h"
 
 namespace saa::sim {

@@ -1,4 +1,4 @@
-// The renderer tests' inline MJCF, compiled with sim/mujoco_model.h.
+// The renderer tests' inline MJCF, compiled with sim/world/mujoco_model.h.
 #pragma once
 
 #include <stdexcept>
@@ -6,7 +6,7 @@
 
 #include <mujoco/mujoco.h>
 
-#include "sim/mujoco_model.h"
+#include "sim/world/mujoco_model.h"
 
 namespace saa::sim::testing {
 

@@ -1,0 +1,363 @@
+#include "sim/campaign/batch.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "sim/campaign/batch_expand.h"
+#include "sim/campaign/summarize.h"
+#include "sim/campaign/group_stats.h"
+#include "sim/world/encounter.h"
+#include "sim/base/errors.h"
+#include "sim/base/atomic_file.h"
+#include "sim/campaign/junit.h"
+#include "sim/campaign/metric_registry.h"
+#include "sim/campaign/metrics_schema.h"
+#include "sim/campaign/run_lock.h"
+#include "sim/scenario/scenario.h"
+#include "sim/base/yaml_reader.h"
+
+namespace saa::sim {
+namespace fs = std::filesystem;
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void OnInterrupt(int) { g_interrupted = 1; }
+
+// A word for a POSIX shell: as it is when it holds only characters the shell
+// leaves alone, else in single quotes.
+std::string ShellQuote(const std::string& s) {
+  static const char* const kSafe =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_@%+=:,./-";
+  if (!s.empty() && s.find_first_not_of(kSafe) == std::string::npos) return s;
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+void AddScenarios(const fs::path& p, std::vector<std::string>* out, int* repeat, long* seed, bool* twins) {
+  std::error_code ec;  // a name too long or a folder without access is bad input, not a crash
+  if (fs::is_directory(p, ec)) {
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(p)) {
+      const fs::path f = e.path();
+      if (f.extension() != ".yaml" || f.filename() == "suite.yaml") continue;
+      files.push_back(fs::weakly_canonical(f).string());
+    }
+    std::sort(files.begin(), files.end());
+    out->insert(out->end(), files.begin(), files.end());
+    return;
+  }
+  if (!fs::is_regular_file(p, ec)) {
+    throw InputError("batch: " + p.string() + ": no such file or folder" + (ec ? " (" + ec.message() + ")" : ""));
+  }
+  YAML::Node root = LoadYamlFile(p.string());
+  if (!root["scenarios"]) {  // a scenario
+    out->push_back(fs::weakly_canonical(p).string());
+    return;
+  }
+  // A suite: its scenarios, repeats and base seed.
+  const std::set<std::string> none;
+  YamlMap m(root, p.string(), "", &none);
+  for (const auto& s : m.GetStrings("scenarios")) {
+    const fs::path f = p.parent_path() / s;
+    if (!fs::is_regular_file(f)) m.Fail("scenarios", "file not found: " + s);
+    out->push_back(fs::weakly_canonical(f).string());
+  }
+  if (m.Has("repeats")) *repeat = static_cast<int>(m.GetUIntInRange("repeats", 1, 1, 100000, "runs per scenario, each a simulation"));
+  if (m.Has("seed")) *seed = static_cast<long>(m.GetUIntInRange("seed", 0, 0, 9200000000000000000ULL, "a seed of 63 bits"));
+  *twins = m.GetBool("twins", *twins);
+  m.Finish();
+}
+
+// The command line of one run of the batch: what batch executes and --manifest prints.
+std::vector<std::string> RunArgs(const BatchCommand& cmd, const BatchRun& r, const std::string& self_exe,
+                                 const fs::path& out_dir) {
+  std::vector<std::string> args = {self_exe, "run", r.scenario, "--out", (out_dir / r.id).string(), "--quiet",
+                                   "--images", cmd.images, "--set", "seed=" + std::to_string(r.seed)};
+  for (const auto& s : cmd.sets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  for (const auto& s : r.sets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  args.push_back("--batch-repeat");
+  args.push_back(std::to_string(r.repeat));
+  if (!r.config.empty()) args.insert(args.end(), {"--batch-config", r.config});
+  if (r.twin) args.push_back("--batch-twin");
+  for (const auto& s : r.draws) {
+    args.push_back("--draw");
+    args.push_back(s);
+  }
+  return args;
+}
+
+// Whether a run's exit code means it wrote its own metrics.json: a result (0, 1, 3),
+// or stopped by SIGTERM/SIGINT and marked interrupted (128 + the signal).
+bool RecordedItself(int code) {
+  return code == 0 || code == 1 || code == 3 || code == 128 + SIGTERM || code == 128 + SIGINT;
+}
+
+// Whether --resume runs this folder's run again: its metrics.json says interrupted
+// (stopped, not a result), or has a result named by --retry; unreadable is a crash.
+bool Rerun(const fs::path& metrics, const std::vector<std::string>& retry) {
+  std::ifstream in(metrics);
+  const nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
+  const bool ok = !m.is_discarded() && CheckRunMetrics(m).empty();
+  const std::string result = ok && m.contains("result") ? m["result"].get<std::string>() : "crash";
+  return result == "interrupted" || std::find(retry.begin(), retry.end(), result) != retry.end();
+}
+
+std::string Clock(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%d:%02d", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<BatchRun> PlanBatch(const BatchCommand& cmd, int* repeat_out) {
+  if (cmd.inputs.empty()) throw InputError("batch: give scenario files, a folder or a suite file");
+  std::vector<std::string> files;
+  int suite_repeat = 0;
+  long suite_seed = -1;
+  bool twins = cmd.twins;
+  for (const auto& in : cmd.inputs) AddScenarios(in, &files, &suite_repeat, &suite_seed, &twins);
+  const std::vector<BatchConfig> configs = ParseBatchConfigs(cmd.configs);
+  if (files.empty()) throw InputError("batch: no scenario files in " + cmd.inputs.front());
+  const int repeat = cmd.repeat > 0 ? cmd.repeat : suite_repeat > 0 ? suite_repeat : 1;
+  const long base = cmd.seed >= 0 ? cmd.seed : suite_seed;
+  if (repeat_out) *repeat_out = repeat;
+  std::vector<BatchRun> runs;
+  std::map<std::string, int> names;
+  for (const auto& f : files) {
+    const Scenario sc = LoadScenario(f, cmd.sets);  // bad input stops the batch before it starts
+    CheckEncounter(sc);  // the encounter solves at every corner of its ranges
+    if (names[sc.name]++) throw InputError("batch: two scenarios are named '" + sc.name + "' (" + f + ")");
+    for (int r = 0; r < repeat; ++r) {
+      BatchRun run;
+      run.scenario = f;
+      run.name = sc.name;
+      run.repeat = r;
+      run.seed = static_cast<uint64_t>(base >= 0 ? base : static_cast<long>(sc.seed)) + r;
+      char id[16];
+      std::snprintf(id, sizeof id, "_r%02d", r);
+      run.id = repeat > 1 ? sc.name + id : sc.name;
+      // Monte Carlo: a generator per run, seeded from the base seed and the repeat.
+      std::mt19937_64 rng(run.seed * 0x9E3779B97F4A7C15ULL + 0x5AA);
+      for (const VarySpec& v : sc.vary) {
+        std::string value;
+        if (v.range) {
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "%.6g", std::uniform_real_distribution<double>(v.range->first, v.range->second)(rng));
+          value = buf;
+        } else {
+          value = v.choices[std::uniform_int_distribution<size_t>(0, v.choices.size() - 1)(rng)];
+        }
+        run.draws.push_back(v.key + "=" + value);
+      }
+      DrawEncounter(sc.encounter, &rng, &run.draws);  // after vary's, so its draws are unchanged
+      DrawPerturb(sc.perturb, &rng, &run.draws);       // after the encounter's, for the same reason
+      ExpandRun(f, cmd.sets, run, configs, twins, &runs);  // configurations and twins; validates each
+    }
+  }
+  return runs;
+}
+
+int RunBatchCommand(const BatchCommand& cmd, const std::string& self_exe) {
+  const std::vector<BatchRun> runs = PlanBatch(cmd);
+  const std::string out = cmd.out_dir;
+  // Absolute, so a manifest line runs from any working directory.
+  fs::path out_abs = fs::absolute(out).lexically_normal();
+  if (out_abs.filename().empty()) out_abs = out_abs.parent_path();  // a trailing '/'
+  if (cmd.manifest) {
+    for (const auto& r : runs) {
+      std::string line;
+      for (const auto& a : RunArgs(cmd, r, self_exe, out_abs)) {
+        if (!line.empty()) line += ' ';
+        line += ShellQuote(a);
+      }
+      std::printf("%s\n", line.c_str());
+    }
+    return 0;
+  }
+  std::error_code ec;
+  fs::create_directories(out, ec);  // bad input if it cannot be made or written, before any run
+  if (ec || access(out.c_str(), W_OK | X_OK) != 0) {
+    throw InputError("batch: --out " + out + ": cannot create or write this folder" + (ec ? ": " + ec.message() : ""));
+  }
+  const int jobs = cmd.jobs > 0 ? cmd.jobs : std::max(1u, std::thread::hardware_concurrency());
+  const bool tty = isatty(STDERR_FILENO);
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
+
+  struct Child {
+    pid_t pid;
+    size_t run;
+    std::chrono::steady_clock::time_point start;
+  };
+  std::vector<Child> active;
+  size_t next = 0, done = 0, failed = 0, skipped = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto progress = [&](const std::string& line) {
+    if (tty) {
+      const size_t total = runs.size();
+      const int width = 30;
+      const int filled = total ? static_cast<int>(width * done / total) : width;
+      const size_t ran = done - skipped;  // elapsed time per finished run already reflects -j
+      const double eta = ran ? elapsed() / ran * (total - done) : 0;
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu done, %zu failed, ETA %s  ", std::string(filled, '#').c_str(),
+                   std::string(width - filled, '.').c_str(), done, total, failed, Clock(eta).c_str());
+      if (done == total) std::fprintf(stderr, "\n");
+    } else if (!line.empty()) {
+      std::fprintf(stderr, "[%zu/%zu] %s\n", done, runs.size(), line.c_str());
+    }
+  };
+  // A run that ended without writing its own metrics gets them from here.
+  auto record_crash = [&](const BatchRun& r, const std::string& reason) {
+    nlohmann::json m = {{"scenario", r.name}, {"seed", r.seed}, {"result", "crash"}, {"reason", reason},
+                        {"batch", {{"repeat", r.repeat}, {"drawn", r.draws}}}};
+    if (!r.config.empty()) m["batch"]["config"] = r.config;
+    if (r.twin) m["batch"]["twin"] = true;
+    fs::create_directories(out + "/" + r.id);
+    WriteFileAtomic(out + "/" + r.id + "/metrics.json", m.dump(2) + "\n");
+  };
+  auto finish = [&](const Child& c, int status, bool timed_out) {
+    const BatchRun& r = runs[c.run];
+    ReleaseRunLock(out + "/" + r.id);
+    const std::string metrics = out + "/" + r.id + "/metrics.json";
+    std::string result = "crash", reason;
+    if (timed_out) {
+      reason = "timeout after " + std::to_string(static_cast<int>(cmd.timeout_s)) + " s";
+      record_crash(r, reason);
+    } else if (WIFSIGNALED(status)) {
+      reason = "killed by signal " + std::to_string(WTERMSIG(status));
+      record_crash(r, reason);
+    } else if (WIFEXITED(status) && RecordedItself(WEXITSTATUS(status)) && fs::exists(metrics)) {
+      // The run recorded its own place in the batch (--batch-repeat, --draw).
+      std::ifstream in(metrics);
+      const nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
+      const bool ok = CheckRunMetrics(m).empty();
+      result = ok && m.contains("result") ? m["result"].get<std::string>() : "crash";
+      reason = ok && m.contains("reason") && m["reason"].is_string() ? m["reason"].get<std::string>() : "";
+    } else {
+      reason = "exit code " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + " (see log.txt)";
+      record_crash(r, reason);
+    }
+    ++done;
+    if (result != "pass" && !r.twin) ++failed;
+    progress(r.id + ": " + result + (reason.empty() ? "" : " (" + reason + ")"));
+  };
+
+  while ((next < runs.size() || !active.empty())) {
+    while (!g_interrupted && next < runs.size() && static_cast<int>(active.size()) < jobs) {
+      const BatchRun& r = runs[next];
+      const std::string dir = out + "/" + r.id;
+      // A run whose process still lives (a batch killed before it, or one beside it) is
+      // never started twice; a complete one is kept by --resume unless it is retried.
+      std::string holder = LiveRunLockHolder(dir);
+      if (holder.empty() && cmd.resume && fs::exists(dir + "/metrics.json") && !Rerun(dir + "/metrics.json", cmd.retry)) {
+        holder = "complete";
+      }
+      if (holder.empty()) {
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        if (!AcquireRunLock(dir, getpid())) holder = "taken by another batch";
+      }
+      if (!holder.empty()) {
+        ++next;
+        ++done;
+        ++skipped;
+        progress(r.id + ": skipped (" + (holder == "complete" ? holder : "still running: " + holder) + ")");
+        continue;
+      }
+      std::vector<std::string> args = RunArgs(cmd, r, self_exe, out_abs);
+      const pid_t parent = getpid();
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error("batch: fork failed");
+      if (pid == 0) {
+        // Dies with the batch (SIGTERM: it may still record what it flew); if the batch
+        // is already gone, the signal was missed, so stop here.
+        prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (getppid() != parent) _exit(1);
+        setenv("LP_NUM_THREADS", "1", 1);  // two runs on two cores must not oversubscribe
+        setpgid(0, 0);                     // Ctrl-C reaches the batch, which stops children itself
+        const int fd = open((dir + "/log.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fd >= 0) {
+          dup2(fd, STDOUT_FILENO);
+          dup2(fd, STDERR_FILENO);
+          close(fd);
+        }
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(self_exe.c_str(), argv.data());
+        _exit(127);
+      }
+      UpdateRunLock(dir, pid);
+      active.push_back({pid, next, std::chrono::steady_clock::now()});
+      ++next;
+    }
+    if (g_interrupted) {
+      for (const Child& c : active) kill(c.pid, SIGTERM);
+    }
+    bool reaped = false;
+    for (size_t i = 0; i < active.size(); ++i) {
+      int status = 0;
+      const pid_t p = waitpid(active[i].pid, &status, WNOHANG);
+      const bool late = std::chrono::duration<double>(std::chrono::steady_clock::now() - active[i].start).count() > cmd.timeout_s;
+      if (p == 0 && late && !g_interrupted) {
+        kill(active[i].pid, SIGKILL);
+        waitpid(active[i].pid, &status, 0);
+        finish(active[i], status, true);
+      } else if (p == active[i].pid) {
+        if (g_interrupted && WIFSIGNALED(status)) {
+          fs::remove_all(out + "/" + runs[active[i].run].id);  // stopped, not a result
+        } else {
+          finish(active[i], status, false);
+        }
+      } else {
+        continue;
+      }
+      active.erase(active.begin() + static_cast<long>(i));
+      --i;
+      reaped = true;
+    }
+    if (g_interrupted && active.empty()) break;
+    if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // The verdict covers this batch's runs, including results kept by --resume.
+  const nlohmann::json rows = Summarize(out);
+  std::set<std::string> planned, twins;
+  for (const auto& r : runs) (r.twin ? twins : planned).insert(r.id);
+  size_t not_passed = 0;
+  for (const auto& row : rows) {
+    if (planned.count(row["run"].get<std::string>()) && row["result"] != "pass") ++not_passed;
+  }
+  planned.insert(twins.begin(), twins.end());  // references: in the JUnit file, not in the verdict
+  std::fprintf(stderr, "batch: %zu/%zu runs, %zu not passed -> %s/summary.csv\n", done, runs.size(), not_passed,
+               out.c_str());
+  if (!cmd.junit.empty()) WriteJUnit(cmd.junit, "saa_sim batch " + out, BatchJUnitCases(out, rows, planned));
+  if (g_interrupted) return 130;
+  return not_passed ? 1 : 0;
+}
+
+}  // namespace saa::sim

@@ -1,0 +1,127 @@
+#include "sim/saa/diagnostics.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iterator>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/geometry/frames.h"
+#include "sim/base/image_files.h"
+
+namespace saa::sim {
+namespace {
+
+// Appends one geom to the scene, if there is room.
+void AddGeom(mjvScene* scn, int type, const Eigen::Vector3d& size, const Eigen::Vector3d& p_W, const float rgba[4]) {
+  if (scn->ngeom >= scn->maxgeom) return;
+  const mjtNum sz[3] = {size.x(), size.y(), size.z()};
+  const mjtNum pos[3] = {p_W.x(), p_W.y(), p_W.z()};
+  const mjtNum mat[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  mjv_initGeom(&scn->geoms[scn->ngeom], type, sz, pos, mat, rgba);
+  scn->geoms[scn->ngeom].category = mjCAT_DECOR;
+  ++scn->ngeom;
+}
+
+void Label(cv::Mat3b& img, const std::string& text, int y = 16) {
+  cv::putText(img, text, {6, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+}
+
+// The grid view's key, along its bottom edge: what each colour is.
+void Legend(cv::Mat3b& img) {
+  struct Entry {
+    const char* what;
+    cv::Scalar bgr;
+  };
+  const Entry entries[] = {{"probable", {25, 25, 230}},   {"improbable", {13, 13, 13}}, {"CC-removed", {153, 153, 153}},
+                           {"bubble s", {255, 128, 51}},  {"drone", {0, 204, 255}},     {"waypoint", {51, 230, 25}},
+                           {"avoid setpoint", {255, 102, 51}}};
+  const int columns = 3, rows = 3, h = 15, y0 = img.rows - rows * h - 4;
+  cv::rectangle(img, {0, y0 - 2}, {img.cols, img.rows}, cv::Scalar(235, 235, 235), cv::FILLED);
+  for (size_t i = 0; i < std::size(entries); ++i) {
+    const int x = 6 + static_cast<int>(i % columns) * (img.cols / columns), y = y0 + static_cast<int>(i / columns) * h;
+    cv::rectangle(img, {x, y + 3}, {x + 9, y + 12}, entries[i].bgr, cv::FILLED);
+    cv::putText(img, entries[i].what, {x + 13, y + 12}, cv::FONT_HERSHEY_SIMPLEX, 0.36, cv::Scalar(20, 20, 20), 1,
+                cv::LINE_AA);
+  }
+}
+
+}  // namespace
+
+Diagnostics::Diagnostics(const mjModel* m, int vehicle_body_id, std::string dir, double bubble_radius_m)
+    : m_(m), body_(vehicle_body_id), dir_(std::move(dir)), bubble_m_(bubble_radius_m) {
+  std::filesystem::create_directories(dir_);
+}
+
+void Diagnostics::Write(mjData* d, Renderer& renderer, const std::vector<RigBinding>& rigs, const PerceptionFrame& f,
+                        const Eigen::Vector3d& waypoint_W) {
+  const Decision& dec = f.decision;
+  const Eigen::Vector3d p_W(d->xpos + 3 * body_);
+  const double yaw = geometry::YawOf(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * body_));
+
+  // Chase camera: behind and above the drone, looking along its heading.
+  mjvCamera cam;
+  mjv_defaultCamera(&cam);
+  cam.type = mjCAMERA_FREE;
+  for (int i = 0; i < 3; ++i) cam.lookat[i] = p_W(i);
+  cam.distance = 7.0;
+  cam.azimuth = yaw * 180.0 / M_PI;
+  cam.elevation = -25.0;
+
+  // The grid view: only appended geoms (every model group hidden).
+  renderer.UpdateScene(d);
+  mjvScene* scn = renderer.scene();
+  const double cell = dec.grid.grid.layout.roi_cell_m;
+  const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.45 * cell);
+  static const float kRed[4] = {0.9f, 0.1f, 0.1f, 1}, kBlack[4] = {0.05f, 0.05f, 0.05f, 1},
+                     kGrey[4] = {0.6f, 0.6f, 0.6f, 0.6f}, kBubble[4] = {0.2f, 0.5f, 1.0f, 0.15f},
+                     kDrone[4] = {1, 0.8f, 0, 1}, kWaypoint[4] = {0.1f, 0.9f, 0.2f, 1}, kTarget[4] = {0.2f, 0.4f, 1, 1};
+  for (size_t i = 0; i < dec.grid.objects_G.size(); ++i) {
+    AddGeom(scn, mjGEOM_BOX, half, dec.X_WG * dec.grid.objects_G[i], dec.temporal.probable[i] ? kRed : kBlack);
+  }
+  for (const auto& c : dec.grid.removed_G) AddGeom(scn, mjGEOM_BOX, half, dec.X_WG * c, kGrey);
+  AddGeom(scn, mjGEOM_SPHERE, Eigen::Vector3d::Constant(0.15), p_W, kDrone);
+  AddGeom(scn, mjGEOM_SPHERE, Eigen::Vector3d::Constant(bubble_m_), p_W, kBubble);
+  AddGeom(scn, mjGEOM_SPHERE, Eigen::Vector3d::Constant(0.2), waypoint_W, kWaypoint);
+  if (dec.avoid.kind != avoid::AvoidKind::kContinue) {
+    AddGeom(scn, mjGEOM_SPHERE, Eigen::Vector3d::Constant(0.15), dec.setpoint_W, kTarget);
+  }
+  mjvOption grid_opt;
+  mjv_defaultOption(&grid_opt);
+  for (int g = 0; g < mjNGROUP; ++g) grid_opt.geomgroup[g] = 0;
+  cv::Mat3b grid_view = RgbToBgr(renderer.RenderFree(cam, grid_opt, false).rgb);
+  const char* kind = dec.avoid.kind == avoid::AvoidKind::kAvoid ? "AVOID" : dec.avoid.kind == avoid::AvoidKind::kBrake ? "BRAKE" : "continue";
+  char text[160];
+  std::snprintf(text, sizeof text, "t=%.2f s  %s  case %d  threats %zu", f.t, kind, dec.avoid.search_case, dec.avoid.threats.size());
+  Label(grid_view, text);
+  Legend(grid_view);
+
+  // The world from the same viewpoint, vehicle included.
+  mjvOption world_opt;
+  mjv_defaultOption(&world_opt);
+  for (int g = 0; g < 4; ++g) world_opt.geomgroup[g] = 1;
+  renderer.UpdateScene(d);
+  cv::Mat3b world_view = RgbToBgr(renderer.RenderFree(cam, world_opt, false).rgb);
+  Label(world_view, "chase view");
+
+  std::vector<cv::Mat> rows;
+  cv::Mat3b top;
+  cv::hconcat(std::vector<cv::Mat>{grid_view, world_view}, top);
+  const int width = 4 * renderer.width();
+  cv::copyMakeBorder(top, top, 0, 0, 0, width - top.cols, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  rows.push_back(top);
+  for (size_t i = 0; i < rigs.size() && i < f.lefts.size(); ++i) {
+    cv::Mat3b panel = StereoPanel(f.lefts[i], f.disparities[i],
+                                  i < f.truth_disparities.size() ? f.truth_disparities[i] : cv::Mat1f(), 64);
+    Label(panel, rigs[i].rig.name + " pair", kPanelTitleRows + 16);
+    rows.push_back(panel);
+  }
+  cv::Mat3b image;
+  cv::vconcat(rows, image);
+  char name[96];
+  std::snprintf(name, sizeof name, "/frame_%04d_t%07.3f.png", frame_++, f.t);
+  WriteImage(dir_ + name, image);
+}
+
+}  // namespace saa::sim
