@@ -26,7 +26,7 @@ foreach(dep IN ITEMS "stereo:geometry" "guidance:control" "saa:stereo" "saa:grid
                     "saa:avoid" "saa:geometry" "mapping:planning" "mapping:geometry" "trajectory:control"
                     "explore:mapping" "explore:planning" "explore:trajectory" "explore:guidance"
                     "predict:geometry" "predict:grid" "predict:avoid" "predict:control"
-                    "saa:predict" "guidance:predict"
+                    "saa:predict" "saa:guidance" "guidance:geometry"
                     "saa:util" "predict:util" "stereo:util" "grid:util" "explore:util")
   string(REPLACE ":" ";" pair ${dep})
   list(GET pair 0 user)

@@ -1,6 +1,7 @@
 # The simulator in layers, one static library per folder (saa_sim_<folder>), each
 # linking only the layers below it (tests/sim/layers_test.py checks the includes):
 #   base      errors, atomic output, YAML reading, stop signal, log and image files
+#   algorithms  the SAA algorithms by name (saa.algorithm), each with its `saa:` block
 #   scenario  scenario files into checked values: encounter and perturbation specs,
 #             events, noise, rates
 #   world     MuJoCo composition, vehicle binding, rigs, ground truth, events,
@@ -22,7 +23,11 @@ function(saa_sim_layer name)
 endfunction()
 
 saa_sim_layer(base DEPS saa_core_geometry Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp)
-saa_sim_layer(scenario DEPS saa_sim_base saa_core nlohmann_json::nlohmann_json)
+# Every file of algorithms/ registers an SAA by a static initialiser that nothing else
+# references: the whole archive is linked, or the linker would drop them.
+saa_sim_layer(algorithms DEPS saa_sim_base saa_core)
+saa_sim_layer(scenario DEPS "$<LINK_LIBRARY:WHOLE_ARCHIVE,saa_sim_algorithms>" saa_sim_base saa_core
+              nlohmann_json::nlohmann_json)
 saa_sim_layer(world DEPS saa_sim_scenario mujoco::mujoco fcl tinyxml2::tinyxml2)
 saa_sim_layer(render DEPS saa_sim_world PkgConfig::OSMESA)
 saa_sim_layer(saa DEPS saa_sim_render opencv_calib3d)

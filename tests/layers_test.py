@@ -69,7 +69,7 @@ def sim_layers(src):
     layers = {}
     for m in re.finditer(r"saa_sim_layer\(\s*(\w+)([^)]*)\)", text):
         deps = m.group(2).split("DEPS", 1)[1].split() if "DEPS" in m.group(2) else []
-        layers[m.group(1)] = {d[len("saa_sim_"):] for d in deps if d.startswith("saa_sim_")}
+        layers[m.group(1)] = set(re.findall(r"saa_sim_(\w+)", " ".join(deps)))
     return layers
 
 

@@ -51,6 +51,8 @@ struct EvasiveParams {
   // allows); faster inner poles (9, 18) overshoot 0.2 m under the jerk limit.
   double pole1 = 3.0, pole2 = 6.0, pole3 = 12.0;
   double step_s = 0.01;  // h: k_a h = 0.21 < 1; a 2 s rollout is 200 steps
+
+  bool operator==(const EvasiveParams&) const = default;
 };
 
 // Position, velocity and acceleration of the reference, W [m, m/s, m/s^2].

@@ -70,17 +70,22 @@ DirectionArray FreeDistances(std::span<const Eigen::Vector3d> obstacles,
   return d;
 }
 
-Eigen::Vector3d GovernVelocity(const Eigen::Vector3d& v_cmd, const DirectionArray& d_free,
-                               const GovernorParams& p) {
+Eigen::Vector3d CapVelocity(const Eigen::Vector3d& v_cmd, const DirectionArray& v_max) {
   const auto& dirs = CubeDirections();
   double scale = 1.0;
   for (int k = 0; k < kNumDirections; ++k) {
     const double along = v_cmd.dot(dirs[k]);
     if (along <= 0) continue;
-    const double vmax = MaxSafeSpeed(d_free[k], p);
-    if (along * scale > vmax) scale = vmax / along;
+    if (along * scale > v_max[k]) scale = v_max[k] / along;
   }
   return scale * v_cmd;
+}
+
+Eigen::Vector3d GovernVelocity(const Eigen::Vector3d& v_cmd, const DirectionArray& d_free,
+                               const GovernorParams& p) {
+  DirectionArray v_max;
+  for (int k = 0; k < kNumDirections; ++k) v_max[k] = MaxSafeSpeed(d_free[k], p);
+  return CapVelocity(v_cmd, v_max);
 }
 
 }  // namespace saa::predict

@@ -54,7 +54,9 @@ DirectionArray FreeDistances(std::span<const Eigen::Vector3d> obstacles_rel,
                              const GovernorParams& params);
 
 // v_cmd scaled down (direction kept) until its component along every direction k is at
-// most MaxSafeSpeed(d_free[k]) [m/s].
+// most v_max[k] [m/s].
+Eigen::Vector3d CapVelocity(const Eigen::Vector3d& v_cmd, const DirectionArray& v_max_mps);
+// The same with v_max[k] = MaxSafeSpeed(d_free[k]) [m/s].
 Eigen::Vector3d GovernVelocity(const Eigen::Vector3d& v_cmd, const DirectionArray& d_free,
                                const GovernorParams& params);
 

@@ -95,11 +95,11 @@ YamlMap::YamlMap(YAML::Node node, std::string file, std::string prefix,
   }
 }
 
-void YamlMap::Fail(const std::string& key, const std::string& what) const {
+std::string YamlMap::Where(const std::string& key) const {
   const std::string path = key.empty() ? prefix_ : Path(key);
   if (overridden_) {
     for (const auto& o : *overridden_) {
-      if (path == o || path.rfind(o + ".", 0) == 0) throw InputError("--set " + o + ": " + what);
+      if (path == o || path.rfind(o + ".", 0) == 0) return "--set " + o;
     }
   }
   // Point at the key itself where it exists, else at this mapping.
@@ -111,7 +111,19 @@ void YamlMap::Fail(const std::string& key, const std::string& what) const {
   }
   std::string loc = file_;
   if (!mark.is_null()) loc += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
-  throw InputError(loc + ": key '" + path + "': " + what);
+  return loc + ": key '" + path + "'";
+}
+
+void YamlMap::Fail(const std::string& key, const std::string& what) const {
+  throw InputError(Where(key) + ": " + what);
+}
+
+int YamlMap::GetWholeNumber(const std::string& key, int fallback, int lo, int hi) {
+  const double v = GetDouble(key, fallback);
+  if (v != std::floor(v) || v < lo || v > hi) {
+    Fail(key, "expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return static_cast<int>(v);
 }
 
 bool YamlMap::Has(const std::string& key) const {

@@ -81,7 +81,11 @@ class YamlMap {
   YAML::Node Raw(const std::string& key);  // any node, marked as read (checked by the caller)
   void Finish() const;
 
-  // "FILE:LINE:COL: key 'a.b'" (or "--set a.b" for overridden keys) + ": " + what.
+  int GetWholeNumber(const std::string& key, int fallback, int lo, int hi);  // an integer in [lo, hi]
+  // Where key is: "FILE:LINE:COL: key 'a.b'" (the key's own line where it exists, else
+  // this mapping's), or "--set a.b" for an overridden key; key "" is the mapping itself.
+  std::string Where(const std::string& key) const;
+  // Where(key) + ": " + what.
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const;
   const std::string& file() const { return file_; }
 

@@ -3,6 +3,7 @@
 #include <set>
 
 #include "sim/base/errors.h"
+#include "sim/algorithms/registry.h"
 #include "sim/base/yaml_reader.h"
 
 namespace saa::sim {
@@ -121,8 +122,11 @@ std::vector<MetricInfo> Build() {
   r.push_back(Info("encounter", "", "an encounter's drawn values and the launch or placement derived from them"));
   r.push_back(Info("perturb", "", "the wind and state error flown (scenario perturb:), and their RMS and peak as seen"));
   r.push_back(Info("exploration", "", "exploration's record: path, replans by trigger, map size, timings"));
-  r.push_back(Info("predictive", "", "the predictive SAA's record: most tracks, threat and infeasible frames, "
-                                     "smallest t_cpa and predicted miss, largest speed-aware bubble"));
+  r.push_back(Info("saa_algorithm", "", "the SAA algorithm that flew (saa.algorithm)"));
+  // Each algorithm's own record, a block named by it.
+  for (const AlgorithmEntry& a : Algorithms()) {
+    if (!a.record_name.empty()) r.push_back(Info(a.record_name, "", a.record_meaning));
+  }
   r.push_back(Info("warnings", "", "what the run should know but went on with"));
   r.push_back(Info("provenance", "", "git commit, CPU, GL renderer and MuJoCo version"));
   // Timing.

@@ -23,6 +23,7 @@ int RunScenarioCommand(const RunCommand& cmd) {
     opt.logs = &logs;
     opt.images = cmd.images == "every" ? ImageMode::kEvery : cmd.images == "none" ? ImageMode::kNone : ImageMode::kEvents;
     opt.images_dir = cmd.out_dir + "/images";
+    opt.run_dir = cmd.out_dir;
     result = sim.Run(opt);
   } catch (const std::exception& e) {
     // A run that throws is a crash, recorded like any other result.

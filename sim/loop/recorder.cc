@@ -48,14 +48,15 @@ std::string TrajectoryRow(const TrajectorySample& r) {
 }  // namespace
 
 Recorder::Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc, const GroundTruth& truth,
-                   const mjData* d, RunLogs* logs)
+                   const mjData* d, RunLogs* logs, const SenseAvoid* saa)
     : m_(m),
       vehicle_(vehicle),
       sc_(sc),
       truth_(truth),
       logs_(logs),
-      saa_metrics_(sc.metrics.near_miss_m, sc.saa.params.avoid.bubble_radius_m, &logs->clearance(), &logs->decisions(),
-                   sc.saa.params.mode == SaaMode::kPredictive),
+      saa_(saa),
+      saa_metrics_(sc.metrics.near_miss_m, sc.saa.bubble_radius_m, &logs->clearance(), &logs->decisions(),
+                   saa ? saa->algorithm().columns() : std::vector<Column>{}),
       taxonomy_(m, vehicle.body_id, sc, truth, d),
       obstacles_(nlohmann::json::array()) {
   logs_->trajectory().Append(TrajectoryHeader(vehicle.rotors.size()));
@@ -181,7 +182,11 @@ RunResult Recorder::Finish(const mjData* d, const std::string& crash, int stop_s
   j["max_tilt_deg"] = max_tilt_ * kRad2Deg;
   j["saa_enabled"] = sc_.saa.enabled;
   if (sc_.encounter.enabled()) j["encounter"] = sc_.encounter.record;
-  saa_metrics_.Write(j, sc_.saa.enabled);
+  if (saa_) {
+    saa_metrics_.Write(j, true, saa_->algorithm_name(), saa_->algorithm().record());
+  } else {
+    saa_metrics_.Write(j, false);
+  }
   if (sc_.saa.enabled) {
     std::optional<std::pair<double, int>> first;
     if (!collisions_.empty()) first = std::pair(collisions_.front().t, collisions_.front().other_geom_id);

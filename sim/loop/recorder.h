@@ -16,6 +16,7 @@
 #include "sim/base/run_logs.h"
 #include "sim/loop/run_result.h"
 #include "sim/saa/saa_metrics.h"
+#include "sim/saa/sense_avoid.h"
 #include "sim/scenario/scenario.h"
 #include "sim/saa/taxonomy.h"
 #include "sim/world/world.h"
@@ -28,10 +29,10 @@ class Recorder {
  public:
   // d: the state at the start (obstacles.json records the obstacles' start poses);
   // logs: where the CSV rows go as the run goes.
+  // logs: where the CSV rows go as the run goes; saa: the SAA in the loop (null: off).
   Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc, const GroundTruth& truth, const mjData* d,
-           RunLogs* logs);
+           RunLogs* logs, const SenseAvoid* saa);
 
-  SaaMetrics& saa_metrics() { return saa_metrics_; }
   Taxonomy& taxonomy() { return taxonomy_; }
 
   // A control step at time t lasting dt [s]: tracking error, tilt, the goal, ground-truth
@@ -48,6 +49,8 @@ class Recorder {
   RunResult Finish(const mjData* d, const std::string& crash, int stop_signal, double wall_s,
                    const Exploration* exploration);
 
+  SaaMetrics& saa_metrics() { return saa_metrics_; }
+
  private:
   struct Contact {
     double t = 0;  // onset [s]
@@ -61,6 +64,7 @@ class Recorder {
   const Scenario& sc_;
   const GroundTruth& truth_;
   RunLogs* logs_;
+  const SenseAvoid* saa_;
   SaaMetrics saa_metrics_;
   Taxonomy taxonomy_;  // failure taxonomy of SAA-on runs (sim/saa/taxonomy.h)
   nlohmann::json obstacles_;                // obstacles.json

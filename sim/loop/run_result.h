@@ -47,6 +47,7 @@ struct RunOptions {
   std::string images_dir;        // where diagnostic images go
   ImageMode images = ImageMode::kNone;
   RunLogs* logs = nullptr;       // where trajectory/clearance/decisions.csv go as the run goes (null: none)
+  std::string run_dir;           // the run's output folder, for an algorithm's own files ("" when none)
 };
 
 // 0 pass, 1 fail, 3 crash (2 is bad input, raised before a run starts); an

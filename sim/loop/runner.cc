@@ -1,6 +1,7 @@
 #include "sim/loop/runner.h"
 
 #include <algorithm>
+#include <deque>
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "sim/base/atomic_file.h"
 #include "sim/saa/perception.h"
 #include "sim/world/perturbation.h"
+#include "core/saa/decision_guidance.h"
 #include "sim/loop/recorder.h"
 #include "sim/loop/schedule.h"
 #include "sim/base/stop_signal.h"
@@ -136,7 +138,11 @@ void Simulation::ResetState() {
   mj_forward(m, d);
 }
 
-RunResult Simulation::Run(double stop_time_s) { return Run(RunOptions{stop_time_s, "", ImageMode::kNone}); }
+RunResult Simulation::Run(double stop_time_s) {
+  RunOptions opt;
+  opt.stop_time_s = stop_time_s;
+  return Run(opt);
+}
 
 RunResult Simulation::Run(const RunOptions& opt) {
   const Stopwatch wall;
@@ -149,19 +155,18 @@ RunResult Simulation::Run(const RunOptions& opt) {
 
   EventTimeline timeline(events_);
   FlightStack flight(vehicle_, sc.gains, dt);
-  RunLogs none("", "");  // when the caller wants no logs
-  Recorder recorder(m, vehicle_, sc, *ground_truth_, d, opt.logs ? opt.logs : &none);
   std::unique_ptr<SenseAvoid> saa;
-  if (sc.saa.enabled) {
-    saa = std::make_unique<SenseAvoid>(m, vehicle_, sc, opt.images, opt.images_dir, &recorder.saa_metrics());
-    saa->set_taxonomy(&recorder.taxonomy());
-  }
+  if (sc.saa.enabled) saa = std::make_unique<SenseAvoid>(m, vehicle_, sc, opt.images, opt.images_dir, opt.run_dir);
+  RunLogs none("", "");  // when the caller wants no logs
+  Recorder recorder(m, vehicle_, sc, *ground_truth_, d, opt.logs ? opt.logs : &none, saa.get());
   std::unique_ptr<Exploration> exploration;
   if (sc.explore.enabled) exploration = std::make_unique<Exploration>(m, sc, *ground_truth_, *exploration_truth_);
   guidance::MissionGuidance mission(sc.start.p_W, sc.start.yaw, sc.mission.waypoints, sc.mission.limits,
                                     sc.saa.evasive_bandwidth_radps);
-  guidance::Guidance& planned = FlownGuidance(exploration.get(), mission);
-  guidance::Guidance& guide = saa ? saa->Guide(planned) : planned;  // the predictive SAA wraps it
+  // The explorer replans on the loop's clock, which a governed clock would desynchronise:
+  // explorations are evaded but not governed.
+  DecisionGuidance guide(FlownGuidance(exploration.get(), mission), /*governable=*/!exploration);
+  std::deque<std::pair<double, Decision>> pending;  // (when it acts [s], decision), oldest first
   Perturbation perturb(model_.get(), vehicle_.body_id, sc);  // wind and state error; inert without `perturb:`
   const double control_dt = schedule.steps_per_control() * dt;
 
@@ -174,8 +179,15 @@ RunResult Simulation::Run(const RunOptions& opt) {
       const control::BodyState truth = ReadState(d, vehicle_);
       const control::BodyState state = perturb.Sense(truth, control_dt);  // what guidance, controller and SAA get
       perturb.Wind(model_.get(), control_dt);
-      if (saa) saa->Act(t, dt, state, guide);
-      if (saa && schedule.perception(k)) saa->Frame(d, state, guide.Target(t));
+      // Decisions whose latency has passed by t (within half a physics step) take effect.
+      for (; !pending.empty() && pending.front().first <= t + 0.5 * dt; pending.pop_front()) {
+        if (const auto taken = guide.Apply(t, state, pending.front().second)) recorder.saa_metrics().AddCommand(t, *taken);
+      }
+      if (saa && schedule.perception(k)) {
+        const Decision* dec = saa->Frame(d, state, guide.Target(t), guide.flown(), recorder.saa_metrics(),
+                                         &recorder.taxonomy());
+        if (dec) pending.emplace_back(t + sc.saa.common.latency_s, *dec);
+      }
       if (exploration && schedule.depth(k)) {
         exploration->Frame(d, saa ? &saa->renderer() : nullptr, state.p_WB, state.v_WB_W);
       }

@@ -24,6 +24,12 @@ void AddGeom(mjvScene* scn, int type, const Eigen::Vector3d& size, const Eigen::
   ++scn->ngeom;
 }
 
+std::string Fixed(double v, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
 void Label(cv::Mat3b& img, const std::string& text, int y = 16) {
   cv::putText(img, text, {6, y}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
 }
@@ -49,14 +55,14 @@ void Legend(cv::Mat3b& img) {
 
 }  // namespace
 
-Diagnostics::Diagnostics(const mjModel* m, int vehicle_body_id, std::string dir, double bubble_radius_m)
-    : m_(m), body_(vehicle_body_id), dir_(std::move(dir)), bubble_m_(bubble_radius_m) {
+Diagnostics::Diagnostics(const mjModel* m, int vehicle_body_id, std::string dir, double bubble_radius_m,
+                         std::vector<Column> columns)
+    : m_(m), body_(vehicle_body_id), dir_(std::move(dir)), bubble_m_(bubble_radius_m), columns_(std::move(columns)) {
   std::filesystem::create_directories(dir_);
 }
 
 void Diagnostics::Write(mjData* d, Renderer& renderer, const std::vector<RigBinding>& rigs, const PerceptionFrame& f,
-                        const Eigen::Vector3d& waypoint_W) {
-  const Decision& dec = f.decision;
+                        const Decision& dec, const Eigen::Vector3d& waypoint_W) {
   const Eigen::Vector3d p_W(d->xpos + 3 * body_);
   const double yaw = geometry::YawOf(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * body_));
 
@@ -72,28 +78,31 @@ void Diagnostics::Write(mjData* d, Renderer& renderer, const std::vector<RigBind
   // The grid view: only appended geoms (every model group hidden).
   renderer.UpdateScene(d);
   mjvScene* scn = renderer.scene();
-  const double cell = dec.grid.grid.layout.roi_cell_m;
+  const Detections& det = dec.detections;
+  const double cell = det.cell_m > 0 ? det.cell_m : 0.2;  // points: small cubes
   const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.45 * cell);
   static const float kRed[4] = {0.9f, 0.1f, 0.1f, 1}, kBlack[4] = {0.05f, 0.05f, 0.05f, 1},
                      kGrey[4] = {0.6f, 0.6f, 0.6f, 0.6f}, kBubble[4] = {0.2f, 0.5f, 1.0f, 0.15f},
                      kDrone[4] = {1, 0.8f, 0, 1}, kWaypoint[4] = {0.1f, 0.9f, 0.2f, 1}, kTarget[4] = {0.2f, 0.4f, 1, 1};
-  for (size_t i = 0; i < dec.grid.objects_G.size(); ++i) {
-    AddGeom(scn, mjGEOM_BOX, half, dec.X_WG * dec.grid.objects_G[i], dec.temporal.probable[i] ? kRed : kBlack);
-  }
-  for (const auto& c : dec.grid.removed_G) AddGeom(scn, mjGEOM_BOX, half, dec.X_WG * c, kGrey);
+  for (const auto& c : det.probable_W) AddGeom(scn, mjGEOM_BOX, half, c, kRed);
+  for (const auto& c : det.improbable_W) AddGeom(scn, mjGEOM_BOX, half, c, kBlack);
+  for (const auto& c : det.removed_W) AddGeom(scn, mjGEOM_BOX, half, c, kGrey);
   AddGeom(scn, mjGEOM_SPHERE, Eigen::Vector3d::Constant(0.15), p_W, kDrone);
   AddGeom(scn, mjGEOM_SPHERE, Eigen::Vector3d::Constant(bubble_m_), p_W, kBubble);
   AddGeom(scn, mjGEOM_SPHERE, Eigen::Vector3d::Constant(0.2), waypoint_W, kWaypoint);
-  if (dec.avoid.kind != avoid::AvoidKind::kContinue) {
+  if (dec.action != Action::kContinue) {
     AddGeom(scn, mjGEOM_SPHERE, Eigen::Vector3d::Constant(0.15), dec.setpoint_W, kTarget);
   }
   mjvOption grid_opt;
   mjv_defaultOption(&grid_opt);
   for (int g = 0; g < mjNGROUP; ++g) grid_opt.geomgroup[g] = 0;
   cv::Mat3b grid_view = RgbToBgr(renderer.RenderFree(cam, grid_opt, false).rgb);
-  const char* kind = dec.avoid.kind == avoid::AvoidKind::kAvoid ? "AVOID" : dec.avoid.kind == avoid::AvoidKind::kBrake ? "BRAKE" : "continue";
-  char text[160];
-  std::snprintf(text, sizeof text, "t=%.2f s  %s  case %d  threats %zu", f.t, kind, dec.avoid.search_case, dec.avoid.threats.size());
+  std::string text = "t=" + Fixed(f.t, 2) + " s  " + (dec.action == Action::kContinue ? "continue"
+                                                       : dec.action == Action::kAvoid  ? "AVOID"
+                                                                                        : "BRAKE");
+  for (size_t i = 0; i < columns_.size() && i < dec.values.size(); ++i) {
+    if (columns_[i].label && !std::isnan(dec.values[i])) text += "  " + columns_[i].name + " " + Fixed(dec.values[i], 0);
+  }
   Label(grid_view, text);
   Legend(grid_view);
 

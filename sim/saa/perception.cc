@@ -38,8 +38,9 @@ Perception::Perception(const mjModel* m, int vehicle_body_id, const Scenario& sc
       sc_(scenario),
       renderer_(m),
       rigs_(DiscoverRigs(m, vehicle_body_id, renderer_.width(), renderer_.height())),
-      pipeline_(Rigs(rigs_), scenario.saa.params,
-                [&scenario] { return MakeMatcher(scenario.saa.matcher, scenario.saa.params.stereo); }),
+      models_(Rigs(rigs_)),
+      stereo_([&scenario] { return MakeMatcher(scenario.saa.matcher, scenario.saa.common.stereo); },
+              scenario.saa.common.threads, std::max<int>(1, static_cast<int>(rigs_.size()))),
       rng_(scenario.seed ^ 0x5AA5EEDULL),
       stale_(mj_makeData(m)) {
   if (rigs_.empty()) {
@@ -95,62 +96,66 @@ void Perception::RenderTruth(mjData* d, const std::vector<StereoImages>& pairs, 
   }
 }
 
-PerceptionFrame Perception::Process(mjData* d, const control::BodyState& s, const Eigen::Vector3d& waypoint_W,
-                                    const std::optional<predict::RefState>& flown, bool with_truth,
-                                    bool keep_images) {
-  const Eigen::Matrix3d& R_WB = s.R_WB;
-  const Eigen::Vector3d& p_WB = s.p_WB;
-  PerceptionFrame f;
-  f.t = d->time;
+const Frame* Perception::Sense(mjData* d, const control::BodyState& s, const Eigen::Vector3d& waypoint_W,
+                               const predict::RefState& flown, bool match, bool with_truth, bool keep_images,
+                               PerceptionFrame* f) {
+  *f = PerceptionFrame{};
+  f->t = d->time;
+  Frame& in = frame_;
+  in.index = frames_++;
   const NoiseParams& nz = sc_.noise;
   if (nz.drop_prob > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < nz.drop_prob) {
-    f.dropped = true;
-    pipeline_.SkipFrame();
-    return f;
+    f->dropped = true;
+    return nullptr;
   }
   const Stopwatch render;
   // The perception's own images, which the next frame renders over: what outlives
   // this frame is cloned.
   std::vector<StereoImages>& pairs = RenderPairs(d);
-  f.render_ms = render.ms();
+  f->render_ms = render.ms();
   // The noise-free shadow pass needs the clean images (and, desynchronised, the
   // right views at the true time).
-  if (with_truth) RenderTruth(d, pairs, nz.any(), &f.truth);
+  if (with_truth) RenderTruth(d, pairs, nz.any(), &f->truth);
   if (nz.any()) {
     for (auto& p : pairs) {
       AddImageNoise(p.left, nz.image_sigma, rng_);
       AddImageNoise(p.right, nz.image_sigma, rng_);
     }
   }
-
-  FrameInput in;  // no pairs: Decide reads no images
-  in.R_WB = PerturbAttitude(R_WB, nz.attitude_sigma_deg, rng_);
-  in.p_WB = p_WB;
+  in.t_s = f->t;
+  in.rigs = models_;
+  in.pairs = pairs;
+  in.R_WB = PerturbAttitude(s.R_WB, nz.attitude_sigma_deg, rng_);
+  in.p_WB = s.p_WB;
   in.v_WB_W = s.v_WB_W;
-  in.t_s = f.t;
-  in.flown_reference = flown;
+  in.altitude_m = std::isfinite(ground_z_) ? s.p_WB.z() - ground_z_ : kNoGroundAltitude_m;
+  in.flown = flown;
   in.waypoint_W = waypoint_W;
   in.cruise_speed_mps = sc_.mission.limits.cruise_speed_mps;
-  in.altitude_m = std::isfinite(ground_z_) ? p_WB.z() - ground_z_ : kNoGroundAltitude_m;
-  StageTimes times;
-  // The pipeline's own images, which its next Match (the scorer's shadow pass
-  // included) overwrites: what outlives this frame is cloned.
-  std::vector<cv::Mat1f>& disp = pipeline_.Match(pairs, &times);
+  in.disparities = {};
+  if (match || with_truth) Match(with_truth, f);
   if (with_truth) {
-    f.truth.scored = true;
-    f.truth.R_WB = R_WB;
-    f.truth.p_WB = p_WB;
-    f.truth.altitude_m = in.altitude_m;
-    // Blobs are painted in place: score the stereo on what the matcher made.
-    for (const auto& di : disp) f.truth.disparities.push_back(di.clone());
+    f->truth.scored = true;
+    f->truth.R_WB = s.R_WB;
+    f->truth.p_WB = s.p_WB;
   }
-  for (auto& di : disp) f.blobs += AddDisparityBlobs(di, nz, rng_);
-  f.decision = pipeline_.Decide(disp, in, times);
   if (keep_images) {
-    for (const auto& p : pairs) f.lefts.push_back(p.left.clone());
-    for (const auto& di : disp) f.disparities.push_back(di.clone());
+    for (const auto& p : pairs) f->lefts.push_back(p.left.clone());
+    for (const auto& di : in.disparities) f->disparities.push_back(di.clone());
   }
-  return f;
+  return &in;
+}
+
+void Perception::Match(bool with_truth, PerceptionFrame* f) {
+  // The stage's own images, which its next Match (the scorer's shadow pass included)
+  // overwrites: what outlives this frame is cloned.
+  std::vector<cv::Mat1f>& disp = stereo_.Match(pairs_, &f->stereo_times);
+  // Blobs are painted in place: score the stereo on what the matcher made.
+  if (with_truth) {
+    for (const auto& di : disp) f->truth.disparities.push_back(di.clone());
+  }
+  for (auto& di : disp) f->blobs += AddDisparityBlobs(di, sc_.noise, rng_);
+  frame_.disparities = disp;
 }
 
 }  // namespace saa::sim

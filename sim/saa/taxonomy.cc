@@ -55,9 +55,10 @@ double MinWarningTime(double latency_s, double perception_hz, double r_c_m, cons
   return latency_s + 2.0 / perception_hz + SidestepTime(r_c_m, p);
 }
 
-DepthRange MatcherDepthRange(const geometry::StereoRig& rig, const SaaParams& p) {
+DepthRange MatcherDepthRange(const geometry::StereoRig& rig, const stereo::MatcherParams& stereo,
+                             const grid::GridParams& grid) {
   const double fb = rig.camera.f_px * rig.baseline_m;  // [px m]
-  return {fb / std::max(1, p.stereo.num_disparities - 1), p.grid.outer_range_m};
+  return {fb / std::max(1, stereo.num_disparities - 1), grid.outer_range_m};
 }
 
 PixelRegion MatcherRegion(const geometry::PinholeCamera& cam, const stereo::MatcherParams& p) {
@@ -122,15 +123,14 @@ std::string Taxonomy::KeyName(int key) const {
   return n ? n : (body ? "body" : "geom") + std::to_string(id);
 }
 
-void Taxonomy::Frame(const mjData* d, const std::vector<RigBinding>& rigs, const PerceptionFrame& f) {
-  if (f.dropped) return;
+void Taxonomy::Frame(const mjData* d, const std::vector<RigBinding>& rigs, double t, const Decision& dec) {
   // Visibility, while an obstacle not yet seen may lie within a view's range: a point
   // at depth Z along a ray through pixel (x, y) is Z sqrt(1 + |(x, y) - c|^2 / f^2) away.
   bool unseen_in_range = false;
   for (const RigBinding& r : rigs) {
     const geometry::PinholeCamera& c = r.rig.camera;
     const double corner = std::hypot(std::max(c.cx, c.width - 1 - c.cx), std::max(c.cy, c.height - 1 - c.cy)) / c.f_px;
-    const double reach_m = MatcherDepthRange(r.rig, sc_.saa.params).z_max_m * std::sqrt(1 + corner * corner);
+    const double reach_m = MatcherDepthRange(r.rig, sc_.saa.common.stereo, sc_.saa.common.grid).z_max_m * std::sqrt(1 + corner * corner);
     const Eigen::Vector3d p_cam(d->cam_xpos + 3 * r.cam_l);
     for (int g : obstacle_geoms_) {
       if (seen_s_.count(KeyOf(g))) continue;
@@ -145,24 +145,25 @@ void Taxonomy::Frame(const mjData* d, const std::vector<RigBinding>& rigs, const
     for (const RigBinding& r : rigs) {
       const geometry::PinholeCamera& c = r.rig.camera;
       std::map<int, double> by_key;
-      for (const auto& [g, px] : VisiblePixels(m_, d, r.cam_l, c, MatcherRegion(c, sc_.saa.params.stereo),
-                                               MatcherDepthRange(r.rig, sc_.saa.params), params_.ray_stride_px)) {
+      for (const auto& [g, px] : VisiblePixels(m_, d, r.cam_l, c, MatcherRegion(c, sc_.saa.common.stereo),
+                                               MatcherDepthRange(r.rig, sc_.saa.common.stereo, sc_.saa.common.grid), params_.ray_stride_px)) {
         by_key[KeyOf(g)] += px;
       }
       for (const auto& [k, px] : by_key) {
-        if (px >= params_.min_pixels) seen_s_.emplace(k, f.t);
+        if (px >= params_.min_pixels) seen_s_.emplace(k, t);
       }
     }
   }
   // Detection: a probable ROI cell whose 3 x 3 x 3 block (the cell and its neighbours,
   // as the scorer matches within one cell) touches the obstacle.
-  const Decision& dec = f.decision;
-  const Eigen::Vector3d half = Eigen::Vector3d::Constant(1.5 * sc_.saa.params.grid.roi_cell_m);
-  for (size_t i = 0; i < dec.grid.objects_G.size() && i < dec.temporal.probable.size(); ++i) {
-    if (!dec.temporal.probable[i]) continue;
-    Eigen::Isometry3d X_WCell = dec.X_WG;
-    X_WCell.translation() = dec.X_WG * dec.grid.objects_G[i];
-    for (int g : truth_.ObstaclesInBox(d, X_WCell, half)) detected_s_.emplace(KeyOf(g), f.t);
+  const Detections& det = dec.detections;
+  const double cell_m = det.cell_m > 0 ? det.cell_m : sc_.saa.common.grid.roi_cell_m;
+  const Eigen::Vector3d half = Eigen::Vector3d::Constant(1.5 * cell_m);
+  for (const Eigen::Vector3d& p_W : det.probable_W) {
+    Eigen::Isometry3d X_WCell = Eigen::Isometry3d::Identity();
+    X_WCell.linear() = det.R_WG;
+    X_WCell.translation() = p_W;
+    for (int g : truth_.ObstaclesInBox(d, X_WCell, half)) detected_s_.emplace(KeyOf(g), t);
   }
 }
 
@@ -231,7 +232,7 @@ void Taxonomy::Write(nlohmann::json& j, const mjData* d, std::optional<std::pair
   e.event_s = event_s;
   e.seen_s = Find(seen_s_, event_key);
   e.detected_s = Find(detected_s_, event_key);
-  e.t_min_s = MinWarningTime(sc_.saa.latency_s, sc_.saa.perception_hz, r_c_m, params_.evasive);
+  e.t_min_s = MinWarningTime(sc_.saa.common.latency_s, sc_.saa.common.perception_hz, r_c_m, params_.evasive);
   if (near) j["failure_class"] = FailureClassName(Classify(e));
   const char* geom_name = mj_id2name(m_, mjOBJ_GEOM, event_geom);
   t["event_obstacle"] = KeyName(event_key);

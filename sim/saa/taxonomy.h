@@ -29,7 +29,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/predict/evasive_reference.h"
-#include "core/saa/pipeline.h"
+#include "core/grid/occupancy_grid.h"
+#include "core/saa/algorithm.h"
+#include "core/stereo/block_matcher.h"
 #include "sim/world/ground_truth.h"
 #include "sim/saa/perception.h"
 #include "sim/world/rig_discovery.h"
@@ -65,7 +67,8 @@ double MinWarningTime(double latency_s, double perception_hz, double r_c_m, cons
 struct DepthRange {
   double z_min_m = 0, z_max_m = 0;
 };
-DepthRange MatcherDepthRange(const geometry::StereoRig& rig, const SaaParams& p);
+DepthRange MatcherDepthRange(const geometry::StereoRig& rig, const stereo::MatcherParams& stereo,
+                             const grid::GridParams& grid);
 
 // The pixels where the census matcher gives disparities: x in [m + D - 1, W - 1 - m]
 // (from m with border_reduced_range), y in [m, H - 1 - m], m = n_c/2 + n_h/2.
@@ -96,9 +99,9 @@ class Taxonomy {
   Taxonomy(const mjModel* m, int vehicle_body_id, const Scenario& sc, const GroundTruth& truth, const mjData* d,
            const TaxonomyParams& params = {});
 
-  // After each perception frame's decision: visibility (while something unseen is
-  // in range) and detection (probable cells, in W by the decision's X_WG).
-  void Frame(const mjData* d, const std::vector<RigBinding>& rigs, const PerceptionFrame& f);
+  // After each perception frame's decision (image time t): visibility (while something
+  // unseen is in range) and detection (the decision's probable detections, in W).
+  void Frame(const mjData* d, const std::vector<RigBinding>& rigs, double t, const Decision& dec);
   // Each control step: the closest approach to each obstacle so far.
   void ControlStep(double t, const Clearance& c);
 

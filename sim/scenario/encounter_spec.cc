@@ -29,17 +29,6 @@ const KeyRule kPlaceKeys[] = {{"along_m", std::nullopt, KeyRule::kNonNegative},
                               {"yaw_deg", 0.0},
                               {"scale", 1.0, KeyRule::kPositive}};
 
-// The location YamlMap::Fail would name for key, without a message.
-std::string Where(const YamlMap& m, const std::string& key) {
-  try {
-    m.Fail(key, "");
-  } catch (const InputError& e) {
-    std::string s = e.what();
-    if (s.size() >= 2 && s.compare(s.size() - 2, 2, ": ") == 0) s.resize(s.size() - 2);
-    return s;
-  }
-  return key;
-}
 
 [[noreturn]] void FailAt(const std::string& where, const std::string& what) { throw InputError(where + ": " + what); }
 
@@ -54,7 +43,7 @@ EncounterSpec LoadEncounter(const YAML::Node& node, const std::string& file, con
   EncounterSpec spec;
   if (!node || node.IsNull()) return spec;
   YamlMap m(node, file, "encounter", overridden);
-  spec.where = Where(m, "");
+  spec.where = m.Where("");
   const std::string kind = m.RequireString("kind");
   if (kind != "throw" && kind != "place") m.Fail("kind", "expected 'throw' or 'place', got '" + kind + "'");
   spec.kind = kind == "throw" ? EncounterSpec::Kind::kThrow : EncounterSpec::Kind::kPlace;
@@ -67,7 +56,7 @@ EncounterSpec LoadEncounter(const YAML::Node& node, const std::string& file, con
   for (const KeyRule& r : rules) {
     const std::string key = r.key;
     EncounterParam p;
-    p.where = Where(m, key);
+    p.where = m.Where(key);
     const bool is_object = key == "object";
     if (!m.Has(key)) {
       (void)m.Raw(key);

@@ -21,7 +21,7 @@ LoopRates RatesOf(const Scenario& sc) {
   r.physics_hz = sc.rates.physics_hz;
   r.control_hz = sc.rates.control_hz;
   r.log_hz = sc.rates.log_hz;
-  r.perception_hz = sc.saa.enabled ? sc.saa.perception_hz : 0;
+  r.perception_hz = sc.saa.enabled ? sc.saa.common.perception_hz : 0;
   r.depth_hz = sc.explore.enabled ? sc.explore.depth_hz : 0;
   return r;
 }

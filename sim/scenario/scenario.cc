@@ -67,121 +67,36 @@ constexpr Bound kMotorTau{1e-4, 10, "[s] first-order rotor lag from 0.1 ms to 10
 constexpr Bound kThrustN{1e-3, 1e5, "[N] per rotor"};
 constexpr Bound kYawCoeff{-10, 10, "[N m/N] reaction torque per newton of thrust"};
 
-// A whole number in [lo, hi] at key (fallback when absent).
-int WholeNumber(YamlMap& m, const char* key, int fallback, int lo, int hi) {
-  const double v = m.GetDouble(key, fallback);
-  if (v != std::floor(v) || v < lo || v > hi) {
-    m.Fail(key, "expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return static_cast<int>(v);
-}
 
-// saa.mode and saa.predict: the predictive SAA (core/predict/predictive_saa.h). Its bubble,
-// horizon, tracker, evasion, reference and governor settings are keys; the rest comes from
-// keys that already say it: T_frame from perception_hz, T_lat from latency_s plus the
-// vehicle's response, theta_max from control.max_tilt_deg, D_grid and the stereo windows
-// from the grid and stereo blocks.
-void LoadPredict(YamlMap& saa, double max_tilt_deg, SaaConfig* c) {
-  const std::string mode = saa.GetString("mode", "paper");
-  if (mode != "paper" && mode != "predictive") saa.Fail("mode", "expected paper or predictive");
-  c->params.mode = mode == "predictive" ? SaaMode::kPredictive : SaaMode::kPaper;
-  // Why each range: beyond it the stage's model stops meaning anything for a multirotor.
-  constexpr Bound kHorizonS{0.1, 10, "[s] a prediction horizon: constant-velocity paths are no forecast beyond 10 s"};
-  constexpr Bound kResponseS{0, 1, "[s] attitude loop and rotor lag; a vehicle slower than 1 s cannot dodge"};
-  constexpr Bound kFraction{0.05, 1, "a share of g tan(max_tilt): above 1 asks for more than the tilt gives"};
-  constexpr Bound kSigmaA{0.01, 100, "[m/s^2] white-acceleration noise up to 10 g"};
-  constexpr Bound kChi2{0.1, 100, "chi-square gate, 3 dof (11.34 is 99 %; 100 accepts anything)"};
-  constexpr Bound kCoastS{0, 10, "[s] a coasting track's life; a 10 s old prediction is no memory of anything"};
-  constexpr Bound kSpeedMps{0, 50, "[m/s] up to 50 m/s, far beyond any object a multirotor can dodge"};
-  constexpr Bound kSigmaPx{0, 10, "[px] sub-pixel disparity error; 10 px is no stereo"};
-  constexpr Bound kPenaltyM{0, 100, "[m] a cost added to a candidate's distance to the waypoint"};
-  constexpr Bound kReachM{0.1, 20, "[m] evasive setpoints beyond 20 m leave the 6 m ROI far behind"};
-  constexpr Bound kJerk{0.1, 1000, "[m/s^3] jerk limit; tilt rate is about j / g"};
-  predict::PredictiveParams& p = c->params.predict;
-  YamlMap m = saa.Sub("predict");
-  const double s = m.GetInRange("bubble_radius_m", p.threat.bubble_radius_m, kBubbleM);
-  const double horizon = m.GetInRange("horizon_s", p.threat.horizon_s, kHorizonS);
-  const double response = m.GetInRange("response_s", 0.04, kResponseS);
-  p.tracker.sigma_a_mps2 = m.GetInRange("sigma_a_mps2", p.tracker.sigma_a_mps2, kSigmaA);
-  p.tracker.gate_chi2 = m.GetInRange("gate_chi2", p.tracker.gate_chi2, kChi2);
-  p.tracker.confirm_hits = WholeNumber(m, "confirm_hits", p.tracker.confirm_hits, 1, 10);
-  p.tracker.confirm_window = WholeNumber(m, "confirm_window", p.tracker.confirm_window, 1, 10);
-  if (p.tracker.confirm_hits > p.tracker.confirm_window) m.Fail("confirm_hits", "must not exceed confirm_window");
-  p.tracker.coast_s = m.GetInRange("coast_s", p.tracker.coast_s, kCoastS);
-  p.tracker.static_extent_m = m.GetInRange("static_extent_m", p.tracker.static_extent_m, kExtentM);
-  p.tracker.static_speed_mps = m.GetInRange("static_speed_mps", p.tracker.static_speed_mps, kSpeedMps);
-  p.tracker.sigma_d_px = m.GetInRange("sigma_d_px", p.tracker.sigma_d_px, kSigmaPx);
-  p.evasion.side_penalty_m = m.GetInRange("side_penalty_m", p.evasion.side_penalty_m, kPenaltyM);
-  p.evasion.blind_penalty_m = m.GetInRange("blind_penalty_m", p.evasion.blind_penalty_m, kPenaltyM);
-  p.evasion.hysteresis_m = m.GetInRange("hysteresis_m", p.evasion.hysteresis_m, kPenaltyM);
-  p.evasion.max_reach_m = m.GetInRange("max_reach_m", p.evasion.max_reach_m, kReachM);
-  predict::EvasiveParams& r = p.evasion.reference;
-  r.accel_fraction = m.GetInRange("accel_fraction", r.accel_fraction, kFraction);
-  r.max_jerk_mps3 = m.GetInRange("max_jerk_mps3", r.max_jerk_mps3, kJerk);
-  r.max_speed_mps = m.GetInRange("max_speed_mps", r.max_speed_mps, kSpeed);
-  r.brake_fraction = m.GetInRange("brake_fraction", r.brake_fraction, kFraction);
-  r.max_descent_accel_mps2 = m.GetInRange("max_descent_accel_mps2", r.max_descent_accel_mps2, kDescentAccel);
-  p.governor.uncovered_margin_m = m.GetInRange("uncovered_margin_m", p.governor.uncovered_margin_m, kMarginM);
-  p.go_around = m.GetBool("go_around", p.go_around);
-  p.early_resume = m.GetBool("early_resume", p.early_resume);
-  m.Finish();
-  // One bubble, horizon, latency, frame period and tilt for every stage.
-  const double frame_s = 1.0 / c->perception_hz;
-  const double latency = c->latency_s + response;
-  p.threat.bubble_radius_m = p.evasion.bubble_radius_m = p.governor.bubble_radius_m = s;
-  p.threat.horizon_s = p.evasion.horizon_s = horizon;
-  p.threat.latency_s = p.governor.latency_s = latency;
-  p.threat.frame_period_s = p.governor.frame_period_s = frame_s;
-  p.threat.max_tilt_deg = r.max_tilt_deg = max_tilt_deg;
-  // The bubble and the governor plan with the deceleration the evasive reference brakes
-  // at, a_dec = brake_fraction a_max: with more (the stages' 0.6 g tan(theta_max)) a
-  // threat is raised where the reference can no longer stop, and no evasion is feasible.
-  p.threat.brake_fraction = r.brake_fraction * r.accel_fraction;
-  p.governor.brake_accel_mps2 = predict::BrakeAcceleration(p.threat);
-  p.tracker.cell_m = c->params.grid.roi_cell_m;
-  p.evasion.lattice_spacing_m = c->params.grid.roi_cell_m;
-  p.coverage.census_window = c->params.stereo.census_window;
-  p.coverage.aggregation_window = c->params.stereo.aggregation_window;
-  p.coverage.num_disparities = c->params.stereo.num_disparities;
-  p.coverage.z_max_m = c->params.grid.outer_range_m;
-}
-
-void LoadSaa(YamlMap m, double max_tilt_deg, SaaConfig* c) {
-  c->enabled = m.GetBool("enabled", c->enabled);
-  c->perception_hz = m.GetInRange("perception_hz", c->perception_hz, kRateHz);
-  c->latency_s = m.GetInRange("latency_s", c->latency_s, kLatency);
-  c->evasive_bandwidth_radps = m.GetInRange("evasive_bandwidth_radps", c->evasive_bandwidth_radps, kBandwidth);
-  c->params.min_altitude_m = m.GetInRange("min_altitude_m", c->params.min_altitude_m, kAltitude);
-  // More than one thread per pair has nothing to do; 16 is far above the three pairs.
-  c->params.threads = WholeNumber(m, "threads", c->params.threads, 1, 16);
-  SaaParams& p = c->params;
-  YamlMap st = m.Sub("stereo");
-  p.stereo.num_disparities = WholeNumber(st, "num_disparities", p.stereo.num_disparities, 64, 256);
-  if (p.stereo.num_disparities % 64) st.Fail("num_disparities", "expected 64, 128, 192 or 256 (SIMD lanes)");
-  p.stereo.census_window = WholeNumber(st, "census_window", p.stereo.census_window, 3, 9);
-  if (p.stereo.census_window % 2 == 0) st.Fail("census_window", "expected an odd window");
-  p.stereo.aggregation_window = WholeNumber(st, "aggregation_window", p.stereo.aggregation_window, 1, 19);
-  if (p.stereo.aggregation_window % 2 == 0) st.Fail("aggregation_window", "expected an odd window");
-  p.stereo.lr_check = st.GetBool("lr_check", p.stereo.lr_check);
-  p.stereo.lr_max_diff_px = WholeNumber(st, "lr_max_diff_px", p.stereo.lr_max_diff_px, 0, 64);
-  p.stereo.texture_check = st.GetBool("texture_check", p.stereo.texture_check);
-  p.stereo.texture_min_grad = st.GetInRange("texture_min_grad", p.stereo.texture_min_grad, kGrey);
-  p.stereo.uniqueness_check = st.GetBool("uniqueness_check", p.stereo.uniqueness_check);
-  p.stereo.uniqueness_ratio = st.GetInRange("uniqueness_ratio", p.stereo.uniqueness_ratio, kRatio);
-  p.stereo.uniqueness_basin = st.GetBool("uniqueness_basin", p.stereo.uniqueness_basin);
-  p.stereo.mean_cost_check = st.GetBool("mean_cost_check", p.stereo.mean_cost_check);
-  p.stereo.mean_cost_ratio = st.GetInRange("mean_cost_ratio", p.stereo.mean_cost_ratio, kUnitRatio);
-  p.stereo.border_reduced_range = st.GetBool("border_reduced_range", p.stereo.border_reduced_range);
-  p.stereo.fill_max_gap_px = WholeNumber(st, "fill_max_gap_px", p.stereo.fill_max_gap_px, 0, 64);
-  p.stereo.fill_max_step_px = st.GetNonNegative("fill_max_step_px", p.stereo.fill_max_step_px);
+// saa.stereo: the loop's matcher (also what the built-in algorithms match with).
+void LoadStereo(YamlMap st, SaaConfig* c) {
+  stereo::MatcherParams& p = c->common.stereo;
+  p.num_disparities = st.GetWholeNumber("num_disparities", p.num_disparities, 64, 256);
+  if (p.num_disparities % 64) st.Fail("num_disparities", "expected 64, 128, 192 or 256 (SIMD lanes)");
+  p.census_window = st.GetWholeNumber("census_window", p.census_window, 3, 9);
+  if (p.census_window % 2 == 0) st.Fail("census_window", "expected an odd window");
+  p.aggregation_window = st.GetWholeNumber("aggregation_window", p.aggregation_window, 1, 19);
+  if (p.aggregation_window % 2 == 0) st.Fail("aggregation_window", "expected an odd window");
+  p.lr_check = st.GetBool("lr_check", p.lr_check);
+  p.lr_max_diff_px = st.GetWholeNumber("lr_max_diff_px", p.lr_max_diff_px, 0, 64);
+  p.texture_check = st.GetBool("texture_check", p.texture_check);
+  p.texture_min_grad = st.GetInRange("texture_min_grad", p.texture_min_grad, kGrey);
+  p.uniqueness_check = st.GetBool("uniqueness_check", p.uniqueness_check);
+  p.uniqueness_ratio = st.GetInRange("uniqueness_ratio", p.uniqueness_ratio, kRatio);
+  p.uniqueness_basin = st.GetBool("uniqueness_basin", p.uniqueness_basin);
+  p.mean_cost_check = st.GetBool("mean_cost_check", p.mean_cost_check);
+  p.mean_cost_ratio = st.GetInRange("mean_cost_ratio", p.mean_cost_ratio, kUnitRatio);
+  p.border_reduced_range = st.GetBool("border_reduced_range", p.border_reduced_range);
+  p.fill_max_gap_px = st.GetWholeNumber("fill_max_gap_px", p.fill_max_gap_px, 0, 64);
+  p.fill_max_step_px = st.GetNonNegative("fill_max_step_px", p.fill_max_step_px);
   {  // kernels: a name, and one this CPU runs
-    const std::string simd(stereo::SimdPathName(p.stereo.simd));
+    const std::string simd(stereo::SimdPathName(p.simd));
     const std::optional<stereo::SimdPath> path = stereo::ParseSimdPath(st.GetString("simd", simd));
     if (!path) st.Fail("simd", "expected auto, avx512, avx2 or scalar");
     if (!stereo::SimdPathSupported(*path)) st.Fail("simd", "this CPU lacks " + stereo::SimdPathRequirement(*path));
-    p.stereo.simd = *path;
+    p.simd = *path;
     try {  // auto reads SAA_SIMD: a bad value is bad input too
-      stereo::ResolveSimdPath(p.stereo.simd);
+      stereo::ResolveSimdPath(p.simd);
     } catch (const std::invalid_argument& e) {
       throw InputError(std::string("environment: ") + e.what());
     }
@@ -191,53 +106,65 @@ void LoadSaa(YamlMap m, double max_tilt_deg, SaaConfig* c) {
     st.Fail("matcher", "expected census, opencv_bm or opencv_sgbm");
   }
   st.Finish();
-  YamlMap g = m.Sub("grid");
-  p.grid.roi_cell_m = g.GetInRange("roi_cell_m", p.grid.roi_cell_m, kCellM);
-  p.grid.roi_half_extent_m = g.GetVec3InRange("roi_half_extent_m", p.grid.roi_half_extent_m, kExtentM);
-  p.grid.shell_cell_m = g.GetInRange("shell_cell_m", p.grid.shell_cell_m, kCellM);
-  p.grid.outer_range_m = g.GetInRange("outer_range_m", p.grid.outer_range_m, kRangeM);
-  p.grid.drop_ground = g.GetBool("drop_ground", p.grid.drop_ground);
-  p.grid.ground_margin_m = g.GetInRange("ground_margin_m", p.grid.ground_margin_m, kMarginM);
-  p.grid.count_threshold = WholeNumber(g, "count_threshold", p.grid.count_threshold, 0, 1000000);
-  p.grid.distance_scaled_threshold = g.GetBool("distance_scaled_threshold", p.grid.distance_scaled_threshold);
-  p.grid.threshold_ref_range_m = g.GetInRange("threshold_ref_range_m", p.grid.threshold_ref_range_m, kRangeM);
-  p.grid.threshold_floor = g.GetInRange("threshold_floor", p.grid.threshold_floor, kCount);
+}
+
+// saa.grid: the occupancy grid of the built-in algorithms and of the OG scores.
+void LoadGrid(YamlMap g, grid::GridParams* p) {
+  p->roi_cell_m = g.GetInRange("roi_cell_m", p->roi_cell_m, kCellM);
+  p->roi_half_extent_m = g.GetVec3InRange("roi_half_extent_m", p->roi_half_extent_m, kExtentM);
+  p->shell_cell_m = g.GetInRange("shell_cell_m", p->shell_cell_m, kCellM);
+  p->outer_range_m = g.GetInRange("outer_range_m", p->outer_range_m, kRangeM);
+  p->drop_ground = g.GetBool("drop_ground", p->drop_ground);
+  p->ground_margin_m = g.GetInRange("ground_margin_m", p->ground_margin_m, kMarginM);
+  p->count_threshold = g.GetWholeNumber("count_threshold", p->count_threshold, 0, 1000000);
+  p->distance_scaled_threshold = g.GetBool("distance_scaled_threshold", p->distance_scaled_threshold);
+  p->threshold_ref_range_m = g.GetInRange("threshold_ref_range_m", p->threshold_ref_range_m, kRangeM);
+  p->threshold_floor = g.GetInRange("threshold_floor", p->threshold_floor, kCount);
   try {
-    (void)grid::MakeGridLayout(p.grid);
+    (void)grid::MakeGridLayout(*p);
   } catch (const std::invalid_argument& e) {
     g.Fail("", e.what());
   }
   g.Finish();
-  YamlMap cc = m.Sub("cc");
-  p.cc.enabled = cc.GetBool("enabled", p.cc.enabled);
-  p.cc.connectivity = WholeNumber(cc, "connectivity", p.cc.connectivity, 6, 26);
-  if (p.cc.connectivity != 6 && p.cc.connectivity != 18 && p.cc.connectivity != 26) {
-    cc.Fail("connectivity", "expected 6, 18 or 26");
+}
+
+// saa.algorithm: a registered name; the old saa.mode names its replacement.
+std::string LoadAlgorithmName(YamlMap& m) {
+  if (m.Has("mode")) {
+    const YAML::Node mode = m.Raw("mode");
+    const std::string value = mode.IsScalar() ? mode.Scalar() : "paper";
+    m.Fail("mode", m.Has("algorithm") ? "saa.mode is gone and saa.algorithm chooses the SAA: remove saa.mode"
+                                      : "saa.mode is gone: write `saa.algorithm: " + value + "` instead");
   }
-  p.cc.min_cells = WholeNumber(cc, "min_cells", p.cc.min_cells, 1, 100000);
-  cc.Finish();
-  YamlMap t = m.Sub("temporal");
-  p.temporal.grid_cell_m = p.grid.roi_cell_m;  // D_grid is one number
-  p.temporal.probability_threshold = t.GetPositive("probability_threshold", p.temporal.probability_threshold);
-  if (p.temporal.probability_threshold > 1) t.Fail("probability_threshold", "expected T in (0, 1]");
-  p.temporal.history_frames = WholeNumber(t, "history_frames", p.temporal.history_frames, 1, 1000);
-  p.temporal.use_quantile = t.GetBool("use_quantile", p.temporal.use_quantile);
-  p.temporal.quantile = t.GetPositive("quantile", p.temporal.quantile);
-  if (p.temporal.quantile > 1) t.Fail("quantile", "expected a quantile in (0, 1]");
-  p.temporal.ego_motion_compensation = t.GetBool("ego_motion_compensation", p.temporal.ego_motion_compensation);
-  t.Finish();
-  YamlMap a = m.Sub("avoid");
-  p.avoid.bubble_radius_m = a.GetInRange("bubble_radius_m", p.avoid.bubble_radius_m, kBubbleM);
-  p.avoid.lattice_spacing_m = a.GetInRange("lattice_spacing_m", p.grid.roi_cell_m / 2, kSpacingM);
-  p.avoid.min_radius_m = a.GetInRange("min_radius_m", p.grid.roi_cell_m / 2, kSpacingM);
-  try {
-    // The largest search lattice a frame builds: the bubble's, at this spacing.
-    (void)avoid::SearchLatticeSize(p.avoid.bubble_radius_m, p.avoid.lattice_spacing_m);
-  } catch (const std::invalid_argument& e) {
-    a.Fail(a.Has("lattice_spacing_m") ? "lattice_spacing_m" : "bubble_radius_m", e.what());
+  const std::string name = m.GetString("algorithm", "paper");
+  if (!FindAlgorithm(name)) {
+    std::string names;
+    for (const std::string& n : AlgorithmNames()) names += (names.empty() ? "" : ", ") + n;
+    m.Fail("algorithm", "no SAA algorithm named '" + name + "'; registered: " + names);
   }
-  a.Finish();
-  LoadPredict(m, max_tilt_deg, c);
+  return name;
+}
+
+void LoadSaa(YamlMap m, double max_tilt_deg, SaaConfig* c) {
+  c->enabled = m.GetBool("enabled", c->enabled);
+  SaaCommon& k = c->common;
+  k.perception_hz = m.GetInRange("perception_hz", k.perception_hz, kRateHz);
+  k.latency_s = m.GetInRange("latency_s", k.latency_s, kLatency);
+  k.max_tilt_deg = max_tilt_deg;
+  c->evasive_bandwidth_radps = m.GetInRange("evasive_bandwidth_radps", c->evasive_bandwidth_radps, kBandwidth);
+  // More than one thread per pair has nothing to do; 16 is far above the three pairs.
+  k.threads = m.GetWholeNumber("threads", k.threads, 1, 16);
+  LoadStereo(m.Sub("stereo"), c);
+  LoadGrid(m.Sub("grid"), &k.grid);
+  c->algorithm = LoadAlgorithmName(m);
+  const AlgorithmEntry& chosen = *FindAlgorithm(c->algorithm);
+  c->params = chosen.load ? chosen.load(m, k) : std::any(YAML::Clone(m.Raw(chosen.name)));
+  if (chosen.bubble_radius_m) c->bubble_radius_m = chosen.bubble_radius_m(c->params);
+  // The other algorithms' keys are theirs: a file may configure several.
+  for (const AlgorithmEntry& e : Algorithms()) {
+    for (const std::string& key : e.keys) (void)m.Raw(key);
+    if (!e.load) (void)m.Raw(e.name);
+  }
   m.Finish();
 }
 
@@ -258,9 +185,9 @@ void LoadExplore(YamlMap m, ExploreConfig* c) {
     m.Fail(m.Has("map_max") ? "map_max" : m.Has("map_min") ? "map_min" : "grid_resolution_m", e.what());
   }
   p.band_half_m = m.GetInRange("band_half_m", p.band_half_m, kExtentM);
-  p.depth.stride_px = WholeNumber(m, "pixel_stride", p.depth.stride_px, 1, 64);
-  p.map3d_stride_px = WholeNumber(m, "map3d_pixel_stride", p.map3d_stride_px, 1, 64);
-  p.map3d_every = WholeNumber(m, "map3d_every_frames", p.map3d_every, 1, 64);
+  p.depth.stride_px = m.GetWholeNumber("pixel_stride", p.depth.stride_px, 1, 64);
+  p.map3d_stride_px = m.GetWholeNumber("map3d_pixel_stride", p.map3d_stride_px, 1, 64);
+  p.map3d_every = m.GetWholeNumber("map3d_every_frames", p.map3d_every, 1, 64);
   p.depth.max_range_m = m.GetInRange("max_range_m", p.depth.max_range_m, kDepthRangeM);
   p.voxel_leaf_m = m.GetInRange("voxel_leaf_m", p.voxel_leaf_m, kLeafM);
   for (mapping::OctoMapParams* o : {&p.map2d, &p.map3d}) {
@@ -333,17 +260,6 @@ std::vector<Event> LoadEvents(const YAML::Node& node, const std::string& file,
 
 namespace {
 
-// "FILE:LINE:COL: key 'k'" for key in m, as YamlMap::Fail words it.
-std::string KeyWhere(const YamlMap& m, const std::string& key) {
-  try {
-    m.Fail(key, "");
-  } catch (const InputError& e) {
-    std::string w = e.what();
-    if (w.size() >= 2 && w.compare(w.size() - 2, 2, ": ") == 0) w.resize(w.size() - 2);
-    return w;
-  }
-  return m.file();
-}
 
 // The default rig: the M100's three pairs, each 0.13 m out along its own axis.
 StereoPairConfig DefaultPair(const std::string& name, double yaw_deg) {
@@ -356,7 +272,7 @@ StereoPairConfig DefaultPair(const std::string& name, double yaw_deg) {
 
 CameraRigConfig LoadCameras(YamlMap m) {
   CameraRigConfig c;
-  c.where = KeyWhere(m, "");
+  c.where = m.Where("");
   c.baseline_m = m.GetPositive("baseline_m", c.baseline_m);
   c.fovy_deg = m.GetPositive("fovy_deg", c.fovy_deg);
   if (c.fovy_deg >= 180) m.Fail("fovy_deg", "expected a field of view in (0, 180) deg");
@@ -405,7 +321,7 @@ VehicleConfig LoadVehicleConfig(const std::string& path) {
   v.model_path = m.GetExistingPath("model");
   v.body = m.RequireString("body");
   v.rotors = m.GetStrings("rotors");
-  v.rotors_where = KeyWhere(m, "rotors");
+  v.rotors_where = m.Where("rotors");
   if (v.rotors.size() < 4) m.Fail("rotors", "expected the names of at least 4 thrust actuators");
   for (size_t i = 0; i < v.rotors.size(); ++i) {
     for (size_t j = 0; j < i; ++j) {
@@ -417,8 +333,8 @@ VehicleConfig LoadVehicleConfig(const std::string& path) {
   }
   v.motor_tau_s = m.GetInRange("motor_tau_s", v.motor_tau_s, kMotorTau);
   if (m.Has("thrust_max_n")) v.thrust_max_n = m.GetInRange("thrust_max_n", 1, kThrustN);
-  v.thrust_where = KeyWhere(m, "thrust_max_n");
-  v.yaw_where = KeyWhere(m, "yaw_coeff_m");
+  v.thrust_where = m.Where("thrust_max_n");
+  v.yaw_where = m.Where("yaw_coeff_m");
   if (m.Has("yaw_coeff_m")) {
     const YAML::Node y = m.Raw("yaw_coeff_m");
     if (y.IsSequence()) {
@@ -538,7 +454,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 
   LoadSaa(top.Sub("saa"), s.gains.max_tilt_deg, &s.saa);
   // Off or on, a rate above the physics rate would be a tick of zero steps.
-  if (s.saa.perception_hz > s.rates.physics_hz) top.Sub("saa").Fail("perception_hz", "must divide rates.physics_hz");
+  if (s.saa.common.perception_hz > s.rates.physics_hz) top.Sub("saa").Fail("perception_hz", "must divide rates.physics_hz");
   LoadExplore(top.Sub("explore"), &s.explore);
   if (s.explore.depth_hz > s.rates.physics_hz) top.Sub("explore").Fail("depth_hz", "must divide rates.physics_hz");
   if (const std::optional<RateProblem> bad = CheckRates(RatesOf(s))) {
@@ -587,7 +503,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   s.metrics.near_miss_m = metrics.GetInRange("near_miss_m", s.metrics.near_miss_m, kTolerance);
   s.metrics.score_perception = metrics.GetBool("score_perception", s.metrics.score_perception);
   s.metrics.score_every_frames =
-      WholeNumber(metrics, "score_every_frames", s.metrics.score_every_frames, 1, 1000000);
+      metrics.GetWholeNumber("score_every_frames", s.metrics.score_every_frames, 1, 1000000);
   metrics.Finish();
 
   top.Finish();

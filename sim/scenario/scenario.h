@@ -2,6 +2,7 @@
 // Loaded from YAML (see README "Scenario files"); unknown keys are errors.
 #pragma once
 
+#include <any>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -13,7 +14,7 @@
 #include "core/control/lee_controller.h"
 #include "core/explore/explorer.h"
 #include "core/guidance/waypoint_reference.h"
-#include "core/saa/pipeline.h"
+#include "sim/algorithms/registry.h"
 #include "sim/scenario/encounter_spec.h"
 #include "sim/scenario/event.h"
 #include "sim/scenario/noise_params.h"
@@ -86,21 +87,24 @@ struct PassCriteria {
   std::optional<double> min_explored_fraction;  // exploration: share of the reachable free cells mapped
 };
 
-// The SAA in closed loop: Godaliyadda et al.'s Algorithm 1 at perception_hz on the three pairs.
+// The SAA in closed loop: an algorithm (sim/algorithms/registry.h) at perception_hz
+// on the vehicle's stereo pairs, its decisions acting after latency_s.
 struct SaaConfig {
   bool enabled = false;            // off unless a scenario asks: plain flights need no cameras
-  double perception_hz = 10;       // frame rate of Algorithm 1; must divide rates.control_hz
-  double latency_s = 0.05;         // a decision acts this long after its images [s]; about
-                                   // the measured compute time of a frame (render + stereo +
-                                   // SAA); fixed, so runs stay deterministic
-  double evasive_bandwidth_radps = 3.0;  // how fast the evasive reference converges on an
-                                         // avoid setpoint [rad/s]: just under the position
-                                         // loop's 4 rad/s, so its acceleration stays within
-                                         // what the 45 deg tilt limit delivers (2.5-3.5 all
-                                         // pass the suite; faster ones overshoot in attitude)
-  std::string matcher = "census";  // the stereo stage (saa.stereo.matcher): census, opencv_bm or
+  double evasive_bandwidth_radps = 3.0;  // how fast the mission's damped evasive reference
+                                         // converges on an avoid setpoint [rad/s]: just under
+                                         // the position loop's 4 rad/s, so its acceleration
+                                         // stays within what the 45 deg tilt limit delivers
+                                         // (2.5-3.5 all pass the suite; faster ones overshoot)
+  std::string matcher = "census";  // the loop's stereo stage (saa.stereo.matcher): census, opencv_bm or
                                    // opencv_sgbm (sim/saa/opencv_matchers.h); the paper's census by default
-  SaaParams params;                // the stages' parameters (core/saa/pipeline.h)
+  // perception_hz [10 Hz]; latency_s [0.05 s]: a decision acts this long after its images,
+  // about the measured compute time of a frame (render + stereo + SAA), fixed so runs
+  // stay deterministic; the stereo and grid blocks; threads.
+  SaaCommon common;
+  std::string algorithm = "paper";  // saa.algorithm: the registered name
+  std::any params;                  // what the algorithm's entry read from `saa:`
+  double bubble_radius_m = 1.5;     // the safety bubble it keeps, for the metrics and images [m]
 };
 
 // Exploration mode (Koushan et al., "Autonomous Navigation and Mapping with a UAV"): the explorer plans the flight

@@ -148,14 +148,14 @@ BENCHMARK(BM_SixViews)->Name("render/six_views")->Unit(benchmark::kMillisecond)-
 
 void BM_TaxonomyRays(benchmark::State& state) {
   World& w = TheWorld();
-  const SaaParams params;
+  const SaaCommon params;
   double rays_ms = 0, frame_ms = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     for (const RigBinding& b : w.rigs) {
       const geometry::PinholeCamera& c = b.rig.camera;
       const auto px = VisiblePixels(w.m, w.d, b.cam_l, c, MatcherRegion(c, params.stereo),
-                                    MatcherDepthRange(b.rig, params), TaxonomyParams{}.ray_stride_px);
+                                    MatcherDepthRange(b.rig, params.stereo, params.grid), TaxonomyParams{}.ray_stride_px);
       benchmark::DoNotOptimize(px.size());
     }
     const auto t1 = std::chrono::steady_clock::now();

@@ -14,7 +14,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "core/saa/pipeline.h"
+#include "core/saa/paper.h"
+#include "core/saa/stereo_stage.h"
 #include "sim/render/renderer.h"
 #include "sim/world/rig_discovery.h"
 #include "sim/loop/runner.h"
@@ -27,12 +28,13 @@ const std::string kSrc = SAA_SOURCE_DIR;
 
 struct Frame {
   std::vector<saa::geometry::StereoRig> rigs;
-  saa::FrameInput input;
+  std::vector<saa::StereoImages> pairs;
+  saa::Frame input;  // its rigs and pairs: the two above
 };
 
 // The M100 3 m before the tree (models/worlds/tree.xml), heading for a waypoint beyond it.
 const Frame& TreeFrame() {
-  static const Frame f = [] {
+  static Frame f = [] {
     Frame out;
     saa::sim::ModelPtr m = saa::sim::LoadComposedModel(kSrc + "/models/worlds/tree.xml", kSrc + "/models/m100.xml");
     saa::sim::DataPtr d(mj_makeData(m.get()));
@@ -45,14 +47,17 @@ const Frame& TreeFrame() {
     r.UpdateScene(d.get());
     for (const auto& b : saa::sim::DiscoverRigs(m.get(), body, r.width(), r.height())) {
       out.rigs.push_back(b.rig);
-      out.input.pairs.push_back({r.RenderCamera(b.cam_l, false, false).gray.clone(),
-                                 r.RenderCamera(b.cam_r, false, false).gray.clone()});
+      out.pairs.push_back({r.RenderCamera(b.cam_l, false, false).gray.clone(),
+                           r.RenderCamera(b.cam_r, false, false).gray.clone()});
     }
     out.input.p_WB = Eigen::Vector3d(3, 0, 2);
+    out.input.flown.p = out.input.p_WB;
     out.input.waypoint_W = Eigen::Vector3d(10, 0, 2);
     out.input.altitude_m = 2.0;
     return out;
   }();
+  f.input.rigs = f.rigs;
+  f.input.pairs = f.pairs;
   return f;
 }
 
@@ -62,37 +67,46 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 
 void SaaFrame(benchmark::State& state) {
   const Frame& f = TreeFrame();
-  saa::Pipeline pipeline(f.rigs, saa::SaaParams{});
-  for (auto _ : state) benchmark::DoNotOptimize(pipeline.Process(f.input));
+  saa::StereoStage stereo([] { return std::make_unique<saa::stereo::CensusMatcher>(); }, 1, 3);
+  saa::PaperAlgorithm paper(f.rigs, saa::PaperParams{});
+  saa::Frame in = f.input;
+  for (auto _ : state) {
+    in.disparities = stereo.Match(f.pairs, nullptr);
+    benchmark::DoNotOptimize(paper.Step(in));
+  }
   // Baseline in the same run: census_bm on the same three pairs.
   saa::stereo::CensusMatcher matcher;
   cv::Mat1f d;
   const int n = 50;
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < n; ++i) {
-    for (const auto& p : f.input.pairs) matcher.Compute(p.left, p.right, d);
+    for (const auto& p : f.pairs) matcher.Compute(p.left, p.right, d);
   }
-  const double census_bm_ms = MsSince(t0) / (n * f.input.pairs.size());
-  const saa::Decision dec = pipeline.Process(f.input);
+  const double census_bm_ms = MsSince(t0) / (n * f.pairs.size());
+  const saa::FrontEndFrame& fe = paper.last_front_frame();
   state.counters["census_bm_ms"] = census_bm_ms;
   state.counters["target_ms"] = 3 * census_bm_ms + 1;
-  state.counters["objects"] = static_cast<double>(dec.grid.objects_G.size());
-  state.counters["points"] = dec.num_points;
-  state.counters["og_ms"] = dec.times.og_ms;
+  state.counters["objects"] = static_cast<double>(fe.grid.objects_G.size());
+  state.counters["points"] = fe.num_points;
+  state.counters["og_ms"] = fe.times.og_ms;
 }
 BENCHMARK(SaaFrame)->Name("saa/frame")->Unit(benchmark::kMillisecond);
 
 void SaaAfterStereo(benchmark::State& state) {
   const Frame& f = TreeFrame();
-  saa::Pipeline pipeline(f.rigs, saa::SaaParams{});
-  const std::vector<cv::Mat1f> disparities = pipeline.Match(f.input.pairs, nullptr);
-  for (auto _ : state) benchmark::DoNotOptimize(pipeline.Decide(disparities, f.input));
-  const saa::Decision dec = pipeline.Decide(disparities, f.input);
-  state.counters["points"] = dec.num_points;
-  state.counters["og_ms"] = dec.times.og_ms;
-  state.counters["cc_ms"] = dec.times.cc_ms;
-  state.counters["temporal_ms"] = dec.times.temporal_ms;
-  state.counters["avoid_ms"] = dec.times.avoid_ms;
+  saa::StereoStage stereo([] { return std::make_unique<saa::stereo::CensusMatcher>(); }, 1, 3);
+  saa::PaperAlgorithm paper(f.rigs, saa::PaperParams{});
+  saa::Frame in = f.input;
+  const std::vector<cv::Mat1f> disparities = stereo.Match(f.pairs, nullptr);
+  in.disparities = disparities;
+  for (auto _ : state) benchmark::DoNotOptimize(paper.Step(in));
+  const saa::FrontEndFrame& fe = paper.last_front_frame();
+  const std::vector<saa::Column> columns = paper.columns();
+  const std::vector<double> values = paper.Step(in).values;
+  state.counters["points"] = fe.num_points;
+  for (size_t i = 0; i < columns.size(); ++i) {
+    if (columns[i].kind == saa::Column::Kind::kMs) state.counters[columns[i].name] = values[i];
+  }
 }
 BENCHMARK(SaaAfterStereo)->Name("saa/after_stereo")->Unit(benchmark::kMillisecond);
 
@@ -120,9 +134,9 @@ void ClosedLoopRtf(benchmark::State& state, const std::string& scenario,
 // what the predictive stages cost in real-time factor ("avoid" is all of them).
 BENCHMARK_CAPTURE(ClosedLoopRtf, paper, "tree_approach.yaml", {})
     ->Name("sim/closed_loop_rtf")->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK_CAPTURE(ClosedLoopRtf, predictive, "tree_approach.yaml", {"saa.mode=predictive"})
+BENCHMARK_CAPTURE(ClosedLoopRtf, predictive, "tree_approach.yaml", {"saa.algorithm=predictive"})
     ->Name("sim/closed_loop_rtf_predictive")->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK_CAPTURE(ClosedLoopRtf, throw_predictive, "thrown_box.yaml", {"saa.mode=predictive"})
+BENCHMARK_CAPTURE(ClosedLoopRtf, throw_predictive, "thrown_box.yaml", {"saa.algorithm=predictive"})
     ->Name("sim/throw_rtf_predictive")->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace

@@ -45,7 +45,7 @@ TEST(MetricRegistry, EveryWrittenFieldIsRegisteredAndEveryRegisteredOneIsWritten
   const std::pair<const char*, std::vector<std::string>> flights[] = {
       {"scenarios/waypoints.yaml", {}}, {"scenarios/noisy_tree.yaml", {}}, {"scenarios/explore_city.yaml", {}},
       {"scenarios/campaigns/throw_hover.yaml", {}}, {"tests/data/scenarios/perturbed_hover.yaml", {}},
-      {"scenarios/thrown_box.yaml", {"saa.mode=predictive"}}};
+      {"scenarios/thrown_box.yaml", {"saa.algorithm=predictive"}}};
   for (const auto& [scenario, sets] : flights) {
     Simulation sim(LoadScenario(kSrc + "/" + scenario, sets));
     RunResult r = sim.Run(1.0);

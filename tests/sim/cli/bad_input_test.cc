@@ -118,12 +118,31 @@ TEST_F(BadInput, NanValue) {
   ExpectRejected("run " + s, {"'mission.cruise_speed_mps'", "finite"});
 }
 
-TEST_F(BadInput, UnknownSaaModeNamesItsKey) {
-  ExpectRejected("run " + Scenario(Valid() + "saa: {mode: bogus}\n"), {"'saa.mode'", "expected paper or predictive"});
+TEST_F(BadInput, TheOldSaaModeKeyNamesItsLiteralReplacement) {
+  ExpectRejected("run " + Scenario(Valid() + "saa: {mode: predictive}\n"),
+                 {"'saa.mode'", "saa.mode is gone", "`saa.algorithm: predictive`"});
+  ExpectRejected("run " + Scenario(Valid()) + " --set saa.mode=paper", {"--set saa.mode", "`saa.algorithm: paper`"});
+  ExpectRejected("run " + Scenario(Valid() + "saa: {mode: predictive, algorithm: predictive}\n"),
+                 {"'saa.mode'", "remove saa.mode"});
+}
+
+TEST_F(BadInput, AnUnknownAlgorithmListsTheRegisteredNames) {
+  ExpectRejected("run " + Scenario(Valid() + "saa: {algorithm: bogus}\n"),
+                 {"'saa.algorithm'", "no SAA algorithm named 'bogus'", "registered: paper, predictive"});
+}
+
+TEST_F(BadInput, TheChosenAlgorithmReadsItsBlockAndTheOthersAreIgnored) {
+  // saa.predict is the predictive algorithm's: with the paper's chosen it is not read;
+  // a key that belongs to no algorithm is still unknown.
+  const std::string bad_predict = Valid() + "saa: {predict: {horizon_s: 0}}\n";
+  const Outcome ignored = Exec("run " + Scenario(bad_predict) + " --set duration_s=0.01 --out " + out_ + "_ok");
+  EXPECT_EQ(ignored.code, 0) << ignored.err;
+  ExpectRejected("run " + Scenario(bad_predict) + " --set saa.algorithm=predictive", {"saa.predict.horizon_s"});
+  ExpectRejected("run " + Scenario(Valid() + "saa: {no_such_block: {}}\n"), {"'saa.no_such_block'"});
 }
 
 TEST_F(BadInput, PredictiveKeyOutOfBoundsNamesItsKeyAndWhy) {
-  ExpectRejected("run " + Scenario(Valid()) + " --set saa.predict.horizon_s=0",
+  ExpectRejected("run " + Scenario(Valid()) + " --set saa.algorithm=predictive --set saa.predict.horizon_s=0",
                  {"saa.predict.horizon_s", "[0.1, 10]", "constant-velocity paths"});
 }
 
@@ -133,19 +152,19 @@ TEST_F(BadInput, StereoMeanCostRatioOutOfBoundsNamesItsKeyAndWhy) {
 }
 
 TEST_F(BadInput, PredictiveDescentAccelerationOutOfBoundsSaysWhy) {
-  ExpectRejected("run " + Scenario(Valid()) + " --set saa.predict.max_descent_accel_mps2=9.5",
+  ExpectRejected("run " + Scenario(Valid()) + " --set saa.algorithm=predictive --set saa.predict.max_descent_accel_mps2=9.5",
                  {"saa.predict.max_descent_accel_mps2", "[0.1, 9]", "thrust"});
 }
 
 TEST_F(BadInput, PredictiveGoAroundMustBeABoolean) {
-  ExpectRejected("run " + Scenario(Valid() + "saa: {mode: predictive, predict: {go_around: sometimes}}\n"),
+  ExpectRejected("run " + Scenario(Valid() + "saa: {algorithm: predictive, predict: {go_around: sometimes}}\n"),
                  {"'saa.predict.go_around'", "expected true or false"});
 }
 
 TEST_F(BadInput, PredictiveEarlyResumeMustBeABoolean) {
-  ExpectRejected("run " + Scenario(Valid() + "saa: {mode: predictive, predict: {early_resume: 2}}\n"),
+  ExpectRejected("run " + Scenario(Valid() + "saa: {algorithm: predictive, predict: {early_resume: 2}}\n"),
                  {"'saa.predict.early_resume'", "expected true or false"});
-  ExpectRejected("run " + Scenario(Valid()) + " --set saa.predict.early_resume=2",
+  ExpectRejected("run " + Scenario(Valid()) + " --set saa.algorithm=predictive --set saa.predict.early_resume=2",
                  {"saa.predict.early_resume", "expected true or false"});
 }
 

@@ -1,4 +1,4 @@
-// The predictive SAA (saa.mode: predictive) in closed loop, on short variants of the
+// The predictive SAA (saa.algorithm: predictive) in closed loop, on short variants of the
 // suite's thrown box and tree approach with their fixed seeds: no collision, the goal
 // (the hover point, the waypoint past the tree) reached; the flyable evasive reference
 // keeps tilt under 60 deg and the reference continuous, and consecutive avoid setpoints
@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/predict/evasion.h"
 #include "sim/loop/runner.h"
 #include "sim/scenario/scenario.h"
 
@@ -30,7 +31,7 @@ struct Flight {
 };
 
 Flight Fly(const std::string& scenario, std::vector<std::string> sets) {
-  sets.push_back("saa.mode=predictive");
+  sets.push_back("saa.algorithm=predictive");
   Simulation sim(LoadScenario(kSrc + "/scenarios/" + scenario, sets));
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("saa_predictive_" + std::to_string(::getpid()) + "_" + scenario);

@@ -33,7 +33,7 @@ Scenario WithRates(double physics, double control, double log, double perception
   Scenario sc;
   sc.rates = {physics, control, log};
   sc.saa.enabled = true;
-  sc.saa.perception_hz = perception;
+  sc.saa.common.perception_hz = perception;
   sc.explore.enabled = true;
   sc.explore.depth_hz = depth;
   return sc;

@@ -108,8 +108,8 @@ TEST(VisiblePixels, RaysCountWhatTheRenderedDepthShows) {
   geometry::StereoRig rig;
   rig.camera = c;
   rig.baseline_m = 0.15;
-  const SaaParams params;
-  const DepthRange range = MatcherDepthRange(rig, params);
+  const SaaCommon params;
+  const DepthRange range = MatcherDepthRange(rig, params.stereo, params.grid);
   EXPECT_NEAR(range.z_min_m, c.f_px * 0.15 / 63, 1e-12);
   EXPECT_EQ(range.z_max_m, 20);
   const PixelRegion region = MatcherRegion(c, params.stereo);
