@@ -2,54 +2,54 @@
 // evaluation reports them: per group of runs (scenario, configuration, SAA on or
 // off) the collision and near-miss rates with Wilson intervals, clearance
 // percentiles, the goal rate, and the risk ratio of the SAA against its SAA-off
-// twins with Katz's interval (sim/campaign/binomial.h). Also the breakdown by drawn keys
-// (`saa_sim stats DIR --by KEY[:BINS]`) and the statistical comparison `regress`
-// makes between two campaigns (exact McNemar on the same draws, else Fisher).
+// twins with Katz's interval (sim/campaign/binomial.h). Also the statistical
+// comparison `regress` makes between two campaigns (exact McNemar on the same
+// draws, else Fisher). The runs are classified in sim/campaign/campaign_run.h; the
+// breakdown by drawn keys is sim/campaign/envelope.h.
 #pragma once
 
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
+
+#include "sim/campaign/campaign_run.h"
 
 namespace saa::sim {
 
-// What the statistics read of one run's metrics.json.
-struct CampaignRun {
-  std::string run;       // folder name
-  std::string scenario;  // scenario name
-  std::string config;    // batch.config ("" without configurations)
-  std::string saa;       // "on" or "off" (saa_enabled)
-  bool crash = false;    // result crash: outside the rates
-  bool collided = false;
-  bool near_miss = false;      // collided, or min clearance under near_miss_m
-  double min_clearance_m = 0;  // collisions count as 0 [m]; NaN when unknown
-  bool goal_reached = false;
-  bool observable = false;    // SAA on: the obstacle showed in a view before the event (sim/saa/taxonomy.h)
-  std::string failure_class;  // SAA on, collision or near miss: unobservable, undetected, late or avoidance
-  std::string draw;                          // seed and drawn values: equal on the same draw
-  std::map<std::string, std::string> drawn;  // batch.drawn, key -> value
+using GroupKey = std::tuple<std::string, std::string, std::string>;  // scenario, config, saa
+
+// "scenario[/config] saa on|off", as regress names a group's rows.
+std::string GroupName(const GroupKey& k);
+
+// "%.4g" of v, for the printed tables and notes.
+std::string ShortNumber(double v);
+
+// Counts of one set of runs (crashes apart).
+struct Counts {
+  int n = 0, crashes = 0, collisions = 0, near_misses = 0, goals = 0, observable = 0;
+  std::map<std::string, int> classes;  // failure_class -> runs
+  std::vector<double> clearance;       // [m], finite ones
 };
+Counts Count(const std::vector<const CampaignRun*>& runs);
 
-// The runs of dir with a readable metrics.json, sorted by folder name.
-std::vector<CampaignRun> LoadCampaignRuns(const std::string& dir);
+// Into g: n, crashes, collisions, near misses, their rates and Wilson intervals.
+void RateFields(const Counts& c, nlohmann::json* g);
+// Into g: SAA on, how many runs were observable and the failure classes of the
+// collisions and near misses; SAA off, nulls.
+void TaxonomyFields(const Counts& c, bool saa_on, nlohmann::json* g);
 
-// The groups of runs as stats.json lists them.
+// The groups of runs as stats.json lists them (runs in no group left out).
 nlohmann::json CampaignGroups(const std::vector<CampaignRun>& runs);
 
-// Writes DIR/stats.json ({"groups": [...]}) and DIR/stats.csv (one row per group),
-// atomically, from the runs' metrics.json (summarize calls it).
-void WriteCampaignStats(const std::string& dir);
-
-// `saa_sim stats DIR --by KEY[:BINS] ...`: each group broken down by the drawn
-// keys (numbers in BINS equal-width bins, default 5; other values by value),
-// printed and written to DIR/stats_by.json. A key no run drew is bad input.
-struct StatsCommand {
-  std::string dir;
-  std::vector<std::string> by;  // KEY or KEY:BINS; KEY as drawn (encounter.speed_mps) or its last part (speed_mps)
-};
-int RunStatsCommand(const StatsCommand& cmd);
+// Writes DIR/stats.json and DIR/stats.csv (one row per group) atomically from the
+// classified runs (summarize calls it). stats.json: {"groups": [...], "campaign":
+// whether any run is a twin or has a configuration, "failures": the SAA-on runs that
+// collided or came within near_miss_m, collisions first, then by min clearance,
+// "unread": the runs in no group (no readable metrics.json)}.
+void WriteCampaignStats(const std::string& dir, const std::vector<CampaignRun>& runs);
 
 // Runs in groups of at least min_runs on either side, when both folders hold
 // stats.json: regress lists their per-run changes as info.

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,9 @@ struct MetricInfo {
   bool summary = false;    // a summary.csv / summary.json column (a timing: a timing.csv column)
   std::string label;       // the report's summary-table title ("" = not shown)
   bool timing = false;     // wall-clock: timing.csv, reported by regress as info, never judged
-  bool in_metrics = true;  // false: a summary column that is not a metrics.json key (run, repeat)
+  bool in_metrics = true;  // false: a summary column that is not a metrics.json key (run, repeat, the campaign's)
+  std::optional<double> fallback;   // the value a run that does not record it used (near_miss_m)
+  std::vector<std::string> values;  // the values it takes, or an object's keys, in the order to show them
 };
 
 // The table, in summary.csv's column order for the summary columns.
@@ -47,7 +50,8 @@ const MetricInfo* FindMetric(const std::string& name);
 // (path "" = none). Throws InputError for a key that is not a judged metric.
 std::map<std::string, double> Tolerances(const std::string& overrides_path);
 
-// The registry as JSON (an array of objects), for the report.
+// The registry as JSON (an array of objects, "default" and "values" where known), for
+// the report, which copies none of it.
 nlohmann::json MetricRegistryJson();
 
 }  // namespace saa::sim

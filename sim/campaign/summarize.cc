@@ -1,18 +1,15 @@
 #include "sim/campaign/summarize.h"
 
-#include <filesystem>
-#include <fstream>
-#include <set>
+#include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "sim/base/atomic_file.h"
-#include "sim/base/errors.h"
+#include "sim/campaign/campaign_run.h"
 #include "sim/campaign/group_stats.h"
 #include "sim/campaign/metric_registry.h"
-#include "sim/campaign/metrics_schema.h"
 
 namespace saa::sim {
-namespace fs = std::filesystem;
 namespace {
 
 // Columns of summary.csv: the registry's summary metrics (missing ones stay empty).
@@ -27,64 +24,33 @@ std::vector<std::string> SummaryColumns(bool timing) {
   return cols;
 }
 
-// Splits a command line into words as a POSIX shell does for plain characters,
-// '...', "..." and backslash escapes (no expansions). Throws on an open quote.
-std::vector<std::string> ShellSplit(const std::string& line, const std::string& where) {
-  std::vector<std::string> words;
-  std::string w;
-  bool in_word = false;
-  for (size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (c == ' ' || c == '\t') {
-      if (in_word) words.push_back(w);
-      w.clear();
-      in_word = false;
-      continue;
-    }
-    in_word = true;
-    if (c == '\\' && i + 1 < line.size()) {
-      w += line[++i];
-    } else if (c == '\'') {
-      const size_t end = line.find('\'', i + 1);
-      if (end == std::string::npos) throw InputError(where + ": unterminated ' quote");
-      w += line.substr(i + 1, end - i - 1);
-      i = end;
-    } else if (c == '"') {
-      for (++i; i < line.size() && line[i] != '"'; ++i) {
-        if (line[i] == '\\' && i + 1 < line.size()) ++i;
-        w += line[i];
-      }
-      if (i >= line.size()) throw InputError(where + ": unterminated \" quote");
-    } else {
-      w += c;
-    }
-  }
-  if (in_word) words.push_back(w);
-  return words;
+// A derived summary column (in_metrics false) of a classified run.
+nlohmann::json Derived(const CampaignRun& r, const std::string& k) {
+  auto text = [&](const std::string& v) { return r.grouped ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  if (k == "run") return r.run;
+  if (k == "repeat") return r.repeat >= 0 ? nlohmann::json(r.repeat) : nlohmann::json(nullptr);
+  if (k == "config") return text(r.config);
+  if (k == "saa") return text(r.saa);
+  if (k == "twin") return r.twin.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.twin);
+  if (k == "crash") return r.crash;
+  if (k == "clearance_m") return std::isfinite(r.min_clearance_m) ? nlohmann::json(r.min_clearance_m) : nlohmann::json(nullptr);
+  if (k == "near_miss") return r.crash ? nlohmann::json(nullptr) : nlohmann::json(r.near_miss);
+  throw std::logic_error("summarize: no value for the derived column " + k);
 }
 
-// The run folders named by a manifest (one `saa_sim run ... --out DIR/<run> ...`
-// per line): the last component of each --out, so the folder may have moved.
-std::vector<std::string> ManifestRuns(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<std::string> runs;
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
-    if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#') continue;
-    const std::string where = file.string() + " line " + std::to_string(n);
-    const std::vector<std::string> words = ShellSplit(line, where);
-    std::string out;
-    for (size_t i = 0; i < words.size(); ++i) {
-      if (words[i] == "--out" && i + 1 < words.size()) out = words[i + 1];
-      if (words[i].rfind("--out=", 0) == 0) out = words[i].substr(6);
+// One summary row: the registry's summary columns of the run's metrics.json, and the
+// columns derived from its classification.
+nlohmann::json Row(const RunRecord& rec, const std::vector<std::string>& columns) {
+  nlohmann::json row;
+  for (const std::string& k : columns) {
+    const MetricInfo* info = FindMetric(k);
+    if (!info->in_metrics) {
+      row[k] = Derived(rec.run, k);
+    } else {
+      row[k] = rec.metrics.contains(k) ? rec.metrics[k] : nlohmann::json(nullptr);
     }
-    fs::path p = fs::path(out).lexically_normal();
-    if (!p.empty() && p.filename().empty()) p = p.parent_path();  // a trailing '/'
-    const std::string run = p.filename().string();
-    if (run.empty() || run == "." || run == "..") throw InputError(where + ": no --out <folder>/<run> in the command");
-    runs.push_back(run);
   }
-  return runs;
+  return row;
 }
 
 std::string Cell(const nlohmann::json& v) {
@@ -102,19 +68,7 @@ std::string Cell(const nlohmann::json& v) {
 }  // namespace
 
 nlohmann::json Summarize(const std::string& dir) {
-  if (std::error_code ec; !fs::is_directory(dir, ec)) throw InputError("summarize: " + dir + " is not a folder");
-  // Runs: folders holding metrics.json or log.txt (batch and slurm-batch write log.txt
-  // as a run starts), and every run the manifest names. A set: sorted by name.
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.is_directory() && (fs::is_regular_file(e.path() / "metrics.json") || fs::is_regular_file(e.path() / "log.txt"))) {
-      names.insert(e.path().filename().string());
-    }
-  }
-  const fs::path manifest = fs::path(dir) / "manifest.txt";
-  if (fs::is_regular_file(manifest)) {
-    for (const auto& run : ManifestRuns(manifest)) names.insert(run);
-  }
+  const std::vector<RunRecord> runs = ReadRuns(dir, "summarize");
   const std::vector<std::string> columns = SummaryColumns(false), timing_columns = SummaryColumns(true);
   nlohmann::json rows = nlohmann::json::array();
   std::ostringstream csv, timing;
@@ -122,46 +76,24 @@ nlohmann::json Summarize(const std::string& dir) {
   csv << "\n";
   for (size_t i = 0; i < timing_columns.size(); ++i) timing << (i ? "," : "") << timing_columns[i];
   timing << "\n";
-  for (const auto& name : names) {
-    const fs::path r = fs::path(dir) / name;
-    nlohmann::json m;
-    if (!fs::is_regular_file(r / "metrics.json")) {
-      // Killed (by a batch timeout, a scheduler, a lost node) or never started: a
-      // crash, so the summary never counts fewer runs than were planned.
-      m = {{"result", "crash"},
-           {"reason", !fs::is_directory(r)                  ? "missing: the run never started (no run folder)"
-                      : fs::is_regular_file(r / "log.txt") ? "no metrics.json: killed or not finished (see log.txt)"
-                                                            : "no metrics.json: killed or not finished"}};
-    } else {
-      try {
-        std::ifstream in(r / "metrics.json");
-        m = nlohmann::json::parse(in);
-      } catch (const std::exception& e) {
-        m = {{"result", "crash"}, {"reason", std::string("unreadable metrics.json: ") + e.what()}};
-      }
-      if (const std::string bad = CheckRunMetrics(m); !bad.empty()) m = {{"result", "crash"}, {"reason", "malformed metrics.json: " + bad}};
-    }
-    nlohmann::json row;
-    row["run"] = name;
-    for (const std::string& k : columns) {
-      if (k != "run") row[k] = m.contains(k) ? m[k] : nlohmann::json(nullptr);
-    }
-    if (m.contains("batch")) {
-      row["repeat"] = m["batch"]["repeat"];
-    }
+  std::vector<CampaignRun> classified;
+  for (const RunRecord& rec : runs) {
+    const nlohmann::json row = Row(rec, columns);
     for (size_t i = 0; i < columns.size(); ++i) csv << (i ? "," : "") << Cell(row[columns[i]]);
     csv << "\n";
-    timing << Cell(name);
+    timing << Cell(rec.run.run);
     for (size_t i = 1; i < timing_columns.size(); ++i) {
-      timing << "," << Cell(m.contains(timing_columns[i]) ? m[timing_columns[i]] : nlohmann::json(nullptr));
+      const std::string& k = timing_columns[i];
+      timing << "," << Cell(rec.metrics.contains(k) ? rec.metrics[k] : nlohmann::json(nullptr));
     }
     timing << "\n";
     rows.push_back(row);
+    classified.push_back(rec.run);
   }
   WriteFileAtomic(dir + "/summary.json", rows.dump(2) + "\n");
   WriteFileAtomic(dir + "/summary.csv", csv.str());
   WriteFileAtomic(dir + "/timing.csv", timing.str());
-  WriteCampaignStats(dir);  // stats.json, stats.csv: rates, intervals and risk ratios per group
+  WriteCampaignStats(dir, classified);  // stats.json, stats.csv: rates, intervals and risk ratios per group
   return rows;
 }
 

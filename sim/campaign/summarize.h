@@ -11,8 +11,10 @@ namespace saa::sim {
 // DIR/timing.csv (wall time, real-time factor), atomically, one row per run sorted
 // by run folder. The runs are the subfolders holding metrics.json or log.txt, and
 // those named by DIR/manifest.txt (one `saa_sim run` line each, as --manifest
-// prints) if it exists; a run without metrics.json is a crash row saying so.
-// The summary depends only on the metrics.json files. Returns its rows.
+// prints) if it exists; a run without metrics.json is a crash row saying so. Each
+// row ends with the run's classification (sim/campaign/campaign_run.h: config, saa,
+// twin, crash, clearance_m, near_miss), and stats.json and stats.csv are written from
+// it. The summary depends only on the metrics.json files. Returns its rows.
 nlohmann::json Summarize(const std::string& dir);
 
 }  // namespace saa::sim

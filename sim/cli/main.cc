@@ -13,7 +13,7 @@
 
 #include "sim/campaign/batch.h"
 #include "sim/campaign/summarize.h"
-#include "sim/campaign/group_stats.h"
+#include "sim/campaign/envelope.h"
 #include "sim/cli/render_command.h"
 #include "sim/cli/run_command.h"
 #include "sim/cli/stereo_command.h"

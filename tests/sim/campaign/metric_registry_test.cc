@@ -1,6 +1,8 @@
 // The metric registry against what runs really write: every top-level field of
 // metrics.json is in the registry, and every registry metric is written by some run
-// (a waypoint flight, an SAA flight and an exploration flight cover them all).
+// (a waypoint flight, an SAA flight and an exploration flight cover them all); the
+// values it lists (timing_ms's stages, the failure classes) and its defaults are the
+// ones the runs use, so the report can take them from `saa_sim registry`.
 #include "sim/campaign/metric_registry.h"
 
 #include <filesystem>
@@ -14,6 +16,7 @@
 
 #include "sim/base/errors.h"
 #include "sim/loop/runner.h"
+#include "sim/saa/taxonomy.h"
 #include "sim/scenario/scenario.h"
 
 namespace saa::sim {
@@ -54,6 +57,10 @@ TEST(MetricRegistry, EveryWrittenFieldIsRegisteredAndEveryRegisteredOneIsWritten
       EXPECT_TRUE(registered.count(k)) << scenario << " writes '" << k << "', which the registry lacks";
       written.insert(k);
     }
+    if (r.metrics.contains("timing_ms") && r.metrics.contains("perception_frames")) {  // the SAA's stages
+      const std::vector<std::string>& stages = FindMetric("timing_ms")->values;
+      EXPECT_EQ(Keys(r.metrics["timing_ms"]), std::set<std::string>(stages.begin(), stages.end())) << scenario;
+    }
   }
   for (const std::string& k : registered) EXPECT_TRUE(written.count(k)) << "registered '" << k << "' is never written";
 }
@@ -71,6 +78,24 @@ TEST(MetricRegistry, TheCommittedBaselinesHoldOnlyRegisteredFields) {
     }
   }
   EXPECT_GT(files, 10);
+}
+
+TEST(MetricRegistry, ListedValuesAndDefaultsAreTheOnesRunsUse) {
+  std::vector<std::string> classes;
+  for (auto c : {FailureClass::kUnobservable, FailureClass::kUndetected, FailureClass::kLate, FailureClass::kAvoidance}) {
+    classes.push_back(FailureClassName(c));
+  }
+  EXPECT_EQ(FindMetric("failure_class")->values, classes);
+  EXPECT_EQ(FindMetric("near_miss_m")->fallback, MetricsConfig{}.near_miss_m);
+  EXPECT_EQ(FindMetric("bubble_radius_m")->fallback, SaaConfig{}.params.avoid.bubble_radius_m);
+  const nlohmann::json j = MetricRegistryJson();
+  bool seen = false;
+  for (const auto& m : j) {
+    if (m["name"] != "near_miss_m") continue;
+    EXPECT_DOUBLE_EQ(m["default"].get<double>(), MetricsConfig{}.near_miss_m);
+    seen = true;
+  }
+  EXPECT_TRUE(seen);
 }
 
 TEST(MetricRegistry, SummaryColumnsAreUniqueAndJudgedMetricsAreSummaryColumns) {
