@@ -21,7 +21,6 @@
 
 #include "sim/campaign/batch_expand.h"
 #include "sim/campaign/summarize.h"
-#include "sim/campaign/group_stats.h"
 #include "sim/world/encounter.h"
 #include "sim/base/errors.h"
 #include "sim/base/atomic_file.h"
@@ -181,76 +180,186 @@ std::vector<BatchRun> PlanBatch(const BatchCommand& cmd, int* repeat_out) {
   return runs;
 }
 
-int RunBatchCommand(const BatchCommand& cmd, const std::string& self_exe) {
-  const std::vector<BatchRun> runs = PlanBatch(cmd);
-  const std::string out = cmd.out_dir;
-  // Absolute, so a manifest line runs from any working directory.
-  fs::path out_abs = fs::absolute(out).lexically_normal();
-  if (out_abs.filename().empty()) out_abs = out_abs.parent_path();  // a trailing '/'
-  if (cmd.manifest) {
-    for (const auto& r : runs) {
-      std::string line;
-      for (const auto& a : RunArgs(cmd, r, self_exe, out_abs)) {
-        if (!line.empty()) line += ' ';
-        line += ShellQuote(a);
-      }
-      std::printf("%s\n", line.c_str());
-    }
-    return 0;
-  }
-  std::error_code ec;
-  fs::create_directories(out, ec);  // bad input if it cannot be made or written, before any run
-  if (ec || access(out.c_str(), W_OK | X_OK) != 0) {
-    throw InputError("batch: --out " + out + ": cannot create or write this folder" + (ec ? ": " + ec.message() : ""));
-  }
-  const int jobs = cmd.jobs > 0 ? cmd.jobs : std::max(1u, std::thread::hardware_concurrency());
-  const bool tty = isatty(STDERR_FILENO);
-  std::signal(SIGINT, OnInterrupt);
-  std::signal(SIGTERM, OnInterrupt);
+namespace {
 
+// One shell-quoted `saa_sim run` line per run: exactly what the batch would execute.
+void PrintManifest(const BatchCommand& cmd, const std::vector<BatchRun>& runs, const std::string& self_exe,
+                   const fs::path& out_abs) {
+  for (const auto& r : runs) {
+    std::string line;
+    for (const auto& a : RunArgs(cmd, r, self_exe, out_abs)) {
+      if (!line.empty()) line += ' ';
+      line += ShellQuote(a);
+    }
+    std::printf("%s\n", line.c_str());
+  }
+}
+
+// The batch's child processes: started -j at a time, each in its locked folder,
+// reaped as they end, killed past --timeout-s, stopped on Ctrl-C; each end recorded.
+class Executor {
+ public:
+  Executor(const BatchCommand& cmd, const std::vector<BatchRun>& runs, const std::string& self_exe,
+           const fs::path& out_abs)
+      : cmd_(cmd),
+        runs_(runs),
+        self_exe_(self_exe),
+        out_abs_(out_abs),
+        out_(cmd.out_dir),
+        jobs_(cmd.jobs > 0 ? cmd.jobs : std::max(1u, std::thread::hardware_concurrency())),
+        tty_(isatty(STDERR_FILENO)),
+        t0_(std::chrono::steady_clock::now()) {}
+
+  // Until every run ended or was skipped, or Ctrl-C stopped them; returns the runs done.
+  size_t Run() {
+    while (next_ < runs_.size() || !active_.empty()) {
+      StartRuns();
+      if (g_interrupted) {
+        for (const Child& c : active_) kill(c.pid, SIGTERM);
+      }
+      const bool reaped = Reap();
+      if (g_interrupted && active_.empty()) break;
+      if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return done_;
+  }
+
+ private:
   struct Child {
     pid_t pid;
     size_t run;
     std::chrono::steady_clock::time_point start;
   };
-  std::vector<Child> active;
-  size_t next = 0, done = 0, failed = 0, skipped = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  auto progress = [&](const std::string& line) {
-    if (tty) {
-      const size_t total = runs.size();
+
+  double Elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+
+  // A progress bar on a terminal (done/total, failures, ETA), else one line per event.
+  void Progress(const std::string& line) const {
+    if (tty_) {
+      const size_t total = runs_.size();
       const int width = 30;
-      const int filled = total ? static_cast<int>(width * done / total) : width;
-      const size_t ran = done - skipped;  // elapsed time per finished run already reflects -j
-      const double eta = ran ? elapsed() / ran * (total - done) : 0;
+      const int filled = total ? static_cast<int>(width * done_ / total) : width;
+      const size_t ran = done_ - skipped_;  // elapsed time per finished run already reflects -j
+      const double eta = ran ? Elapsed() / ran * (total - done_) : 0;
       std::fprintf(stderr, "\r[%s%s] %zu/%zu done, %zu failed, ETA %s  ", std::string(filled, '#').c_str(),
-                   std::string(width - filled, '.').c_str(), done, total, failed, Clock(eta).c_str());
-      if (done == total) std::fprintf(stderr, "\n");
+                   std::string(width - filled, '.').c_str(), done_, total, failed_, Clock(eta).c_str());
+      if (done_ == total) std::fprintf(stderr, "\n");
     } else if (!line.empty()) {
-      std::fprintf(stderr, "[%zu/%zu] %s\n", done, runs.size(), line.c_str());
+      std::fprintf(stderr, "[%zu/%zu] %s\n", done_, runs_.size(), line.c_str());
     }
-  };
+  }
+
+  // Starts runs while -j allows, skipping those another process or --resume keeps.
+  void StartRuns() {
+    while (!g_interrupted && next_ < runs_.size() && static_cast<int>(active_.size()) < jobs_) {
+      const BatchRun& r = runs_[next_];
+      const std::string dir = out_ + "/" + r.id;
+      const std::string holder = Claim(dir);
+      if (holder.empty()) {
+        Launch(dir);
+      } else {
+        ++done_;
+        ++skipped_;
+        Progress(r.id + ": skipped (" + (holder == "complete" ? holder : "still running: " + holder) + ")");
+      }
+      ++next_;
+    }
+  }
+
+  // Empties and locks dir for runs_[next_]; else who keeps it ("complete", a pid).
+  // A run whose process still lives (a batch killed before it, or one beside it) is
+  // never started twice; a complete one is kept by --resume unless it is retried.
+  std::string Claim(const std::string& dir) const {
+    std::string holder = LiveRunLockHolder(dir);
+    if (holder.empty() && cmd_.resume && fs::exists(dir + "/metrics.json") && !Rerun(dir + "/metrics.json", cmd_.retry)) {
+      holder = "complete";
+    }
+    if (holder.empty()) {
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+      if (!AcquireRunLock(dir, getpid())) holder = "taken by another batch";
+    }
+    return holder;
+  }
+
+  // fork/exec of `saa_sim run` for runs_[next_], its output in dir/log.txt.
+  void Launch(const std::string& dir) {
+    std::vector<std::string> args = RunArgs(cmd_, runs_[next_], self_exe_, out_abs_);
+    const pid_t parent = getpid();
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("batch: fork failed");
+    if (pid == 0) {
+      // Dies with the batch (SIGTERM: it may still record what it flew); if the batch
+      // is already gone, the signal was missed, so stop here.
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != parent) _exit(1);
+      setenv("LP_NUM_THREADS", "1", 1);  // two runs on two cores must not oversubscribe
+      setpgid(0, 0);                     // Ctrl-C reaches the batch, which stops children itself
+      const int fd = open((dir + "/log.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) {
+        dup2(fd, STDOUT_FILENO);
+        dup2(fd, STDERR_FILENO);
+        close(fd);
+      }
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(self_exe_.c_str(), argv.data());
+      _exit(127);
+    }
+    UpdateRunLock(dir, pid);
+    active_.push_back({pid, next_, std::chrono::steady_clock::now()});
+  }
+
+  // Reaps the children that ended and kills those past --timeout-s; whether any went.
+  bool Reap() {
+    bool reaped = false;
+    for (size_t i = 0; i < active_.size(); ++i) {
+      int status = 0;
+      const pid_t p = waitpid(active_[i].pid, &status, WNOHANG);
+      const bool late =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - active_[i].start).count() > cmd_.timeout_s;
+      if (p == 0 && late && !g_interrupted) {
+        kill(active_[i].pid, SIGKILL);
+        waitpid(active_[i].pid, &status, 0);
+        Finish(active_[i], status, true);
+      } else if (p == active_[i].pid) {
+        if (g_interrupted && WIFSIGNALED(status)) {
+          fs::remove_all(out_ + "/" + runs_[active_[i].run].id);  // stopped, not a result
+        } else {
+          Finish(active_[i], status, false);
+        }
+      } else {
+        continue;
+      }
+      active_.erase(active_.begin() + static_cast<long>(i));
+      --i;
+      reaped = true;
+    }
+    return reaped;
+  }
+
   // A run that ended without writing its own metrics gets them from here.
-  auto record_crash = [&](const BatchRun& r, const std::string& reason) {
+  void RecordCrash(const BatchRun& r, const std::string& reason) const {
     nlohmann::json m = {{"scenario", r.name}, {"seed", r.seed}, {"result", "crash"}, {"reason", reason},
                         {"batch", {{"repeat", r.repeat}, {"drawn", r.draws}}}};
     if (!r.config.empty()) m["batch"]["config"] = r.config;
     if (r.twin) m["batch"]["twin"] = true;
-    fs::create_directories(out + "/" + r.id);
-    WriteFileAtomic(out + "/" + r.id + "/metrics.json", m.dump(2) + "\n");
-  };
-  auto finish = [&](const Child& c, int status, bool timed_out) {
-    const BatchRun& r = runs[c.run];
-    ReleaseRunLock(out + "/" + r.id);
-    const std::string metrics = out + "/" + r.id + "/metrics.json";
+    fs::create_directories(out_ + "/" + r.id);
+    WriteFileAtomic(out_ + "/" + r.id + "/metrics.json", m.dump(2) + "\n");
+  }
+
+  void Finish(const Child& c, int status, bool timed_out) {
+    const BatchRun& r = runs_[c.run];
+    ReleaseRunLock(out_ + "/" + r.id);
+    const std::string metrics = out_ + "/" + r.id + "/metrics.json";
     std::string result = "crash", reason;
     if (timed_out) {
-      reason = "timeout after " + std::to_string(static_cast<int>(cmd.timeout_s)) + " s";
-      record_crash(r, reason);
+      reason = "timeout after " + std::to_string(static_cast<int>(cmd_.timeout_s)) + " s";
+      RecordCrash(r, reason);
     } else if (WIFSIGNALED(status)) {
       reason = "killed by signal " + std::to_string(WTERMSIG(status));
-      record_crash(r, reason);
+      RecordCrash(r, reason);
     } else if (WIFEXITED(status) && RecordedItself(WEXITSTATUS(status)) && fs::exists(metrics)) {
       // The run recorded its own place in the batch (--batch-repeat, --draw).
       std::ifstream in(metrics);
@@ -260,91 +369,29 @@ int RunBatchCommand(const BatchCommand& cmd, const std::string& self_exe) {
       reason = ok && m.contains("reason") && m["reason"].is_string() ? m["reason"].get<std::string>() : "";
     } else {
       reason = "exit code " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + " (see log.txt)";
-      record_crash(r, reason);
+      RecordCrash(r, reason);
     }
-    ++done;
-    if (result != "pass" && !r.twin) ++failed;
-    progress(r.id + ": " + result + (reason.empty() ? "" : " (" + reason + ")"));
-  };
-
-  while ((next < runs.size() || !active.empty())) {
-    while (!g_interrupted && next < runs.size() && static_cast<int>(active.size()) < jobs) {
-      const BatchRun& r = runs[next];
-      const std::string dir = out + "/" + r.id;
-      // A run whose process still lives (a batch killed before it, or one beside it) is
-      // never started twice; a complete one is kept by --resume unless it is retried.
-      std::string holder = LiveRunLockHolder(dir);
-      if (holder.empty() && cmd.resume && fs::exists(dir + "/metrics.json") && !Rerun(dir + "/metrics.json", cmd.retry)) {
-        holder = "complete";
-      }
-      if (holder.empty()) {
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-        if (!AcquireRunLock(dir, getpid())) holder = "taken by another batch";
-      }
-      if (!holder.empty()) {
-        ++next;
-        ++done;
-        ++skipped;
-        progress(r.id + ": skipped (" + (holder == "complete" ? holder : "still running: " + holder) + ")");
-        continue;
-      }
-      std::vector<std::string> args = RunArgs(cmd, r, self_exe, out_abs);
-      const pid_t parent = getpid();
-      const pid_t pid = fork();
-      if (pid < 0) throw std::runtime_error("batch: fork failed");
-      if (pid == 0) {
-        // Dies with the batch (SIGTERM: it may still record what it flew); if the batch
-        // is already gone, the signal was missed, so stop here.
-        prctl(PR_SET_PDEATHSIG, SIGTERM);
-        if (getppid() != parent) _exit(1);
-        setenv("LP_NUM_THREADS", "1", 1);  // two runs on two cores must not oversubscribe
-        setpgid(0, 0);                     // Ctrl-C reaches the batch, which stops children itself
-        const int fd = open((dir + "/log.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) {
-          dup2(fd, STDOUT_FILENO);
-          dup2(fd, STDERR_FILENO);
-          close(fd);
-        }
-        std::vector<char*> argv;
-        for (auto& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(self_exe.c_str(), argv.data());
-        _exit(127);
-      }
-      UpdateRunLock(dir, pid);
-      active.push_back({pid, next, std::chrono::steady_clock::now()});
-      ++next;
-    }
-    if (g_interrupted) {
-      for (const Child& c : active) kill(c.pid, SIGTERM);
-    }
-    bool reaped = false;
-    for (size_t i = 0; i < active.size(); ++i) {
-      int status = 0;
-      const pid_t p = waitpid(active[i].pid, &status, WNOHANG);
-      const bool late = std::chrono::duration<double>(std::chrono::steady_clock::now() - active[i].start).count() > cmd.timeout_s;
-      if (p == 0 && late && !g_interrupted) {
-        kill(active[i].pid, SIGKILL);
-        waitpid(active[i].pid, &status, 0);
-        finish(active[i], status, true);
-      } else if (p == active[i].pid) {
-        if (g_interrupted && WIFSIGNALED(status)) {
-          fs::remove_all(out + "/" + runs[active[i].run].id);  // stopped, not a result
-        } else {
-          finish(active[i], status, false);
-        }
-      } else {
-        continue;
-      }
-      active.erase(active.begin() + static_cast<long>(i));
-      --i;
-      reaped = true;
-    }
-    if (g_interrupted && active.empty()) break;
-    if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ++done_;
+    if (result != "pass" && !r.twin) ++failed_;
+    Progress(r.id + ": " + result + (reason.empty() ? "" : " (" + reason + ")"));
   }
-  // The verdict covers this batch's runs, including results kept by --resume.
+
+  const BatchCommand& cmd_;
+  const std::vector<BatchRun>& runs_;
+  const std::string self_exe_;
+  const fs::path out_abs_;
+  const std::string out_;
+  const int jobs_;
+  const bool tty_;
+  const std::chrono::steady_clock::time_point t0_;
+  std::vector<Child> active_;
+  size_t next_ = 0, done_ = 0, failed_ = 0, skipped_ = 0;
+};
+
+// The summary and the verdict, which covers this batch's runs, including results
+// kept by --resume; SAA-off twins are references, in the JUnit file, not in the verdict.
+int Conclude(const BatchCommand& cmd, const std::vector<BatchRun>& runs, size_t done) {
+  const std::string& out = cmd.out_dir;
   const nlohmann::json rows = Summarize(out);
   std::set<std::string> planned, twins;
   for (const auto& r : runs) (r.twin ? twins : planned).insert(r.id);
@@ -352,12 +399,36 @@ int RunBatchCommand(const BatchCommand& cmd, const std::string& self_exe) {
   for (const auto& row : rows) {
     if (planned.count(row["run"].get<std::string>()) && row["result"] != "pass") ++not_passed;
   }
-  planned.insert(twins.begin(), twins.end());  // references: in the JUnit file, not in the verdict
+  planned.insert(twins.begin(), twins.end());
   std::fprintf(stderr, "batch: %zu/%zu runs, %zu not passed -> %s/summary.csv\n", done, runs.size(), not_passed,
                out.c_str());
   if (!cmd.junit.empty()) WriteJUnit(cmd.junit, "saa_sim batch " + out, BatchJUnitCases(out, rows, planned));
   if (g_interrupted) return 130;
   return not_passed ? 1 : 0;
+}
+
+}  // namespace
+
+int RunBatchCommand(const BatchCommand& cmd, const std::string& self_exe) {
+  const std::vector<BatchRun> runs = PlanBatch(cmd);
+  const std::string& out = cmd.out_dir;
+  // Absolute, so a manifest line runs from any working directory.
+  fs::path out_abs = fs::absolute(out).lexically_normal();
+  if (out_abs.filename().empty()) out_abs = out_abs.parent_path();  // a trailing '/'
+  if (cmd.manifest) {
+    PrintManifest(cmd, runs, self_exe, out_abs);
+    return 0;
+  }
+  std::error_code ec;
+  fs::create_directories(out, ec);  // bad input if it cannot be made or written, before any run
+  if (ec || access(out.c_str(), W_OK | X_OK) != 0) {
+    throw InputError("batch: --out " + out + ": cannot create or write this folder" + (ec ? ": " + ec.message() : ""));
+  }
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
+  Executor executor(cmd, runs, self_exe, out_abs);
+  const size_t done = executor.Run();
+  return Conclude(cmd, runs, done);
 }
 
 }  // namespace saa::sim
