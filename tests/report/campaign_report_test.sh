@@ -13,6 +13,9 @@
 #      over the two keys asked for; the configurations are side by side;
 #   4. the gallery has a card for every SAA-on collision and near miss (found here
 #      from each run's metrics.json), each linking to a run section on the page;
+#      the envelope's cells are the scenario's declared bins (speed_mps [3, 5] in two,
+#      bearing_deg's three choices in their order); the page leads with the campaign
+#      (campaign, regression, summary, runs, provenance) and folds the provenance's run list;
 #   5. headless Chromium loads every image of the page;
 #   6. an envelope key no run drew is bad input (exit 2).
 #
@@ -168,6 +171,20 @@ for r in linked:
         errors.append(f"the gallery links to #run-{r}, which is not on the page")
     if f"report/{r}_topdown.png" not in srcs:
         errors.append(f"the gallery card of {r} has no top-down view")
+
+# The envelope's bins: throw_small declares speed_mps [3, 5] and bearing_deg {choices: [0, 90, 180]}.
+bins = json.load(open(os.path.join(camp, "stats_by.json")))["bins"]["throw_small"]
+if bins["encounter.speed_mps"]["labels"] != ["[3, 4)", "[4, 5]"] or bins["encounter.speed_mps"]["from"] != "declared":
+    errors.append(f"the speed bins are not the declared range's halves: {bins['encounter.speed_mps']}")
+if bins["encounter.bearing_deg"]["labels"] != ["0", "90", "180"]:
+    errors.append(f"the bearing cells are not the declared choices in order: {bins['encounter.bearing_deg']}")
+
+# What the reader came for first; the provenance's 16 run names one click away.
+order = [text.find(f'<h2 id="{i}">') for i in ("campaign", "regression", "summary", "runs", "provenance")]
+if min(order) < 0 or order != sorted(order):
+    errors.append(f"the sections are not campaign, regression, summary, runs, provenance: {order}")
+if "<details><summary>16 runs</summary>" not in text[text.find('<h2 id="provenance">'):]:
+    errors.append("the provenance table does not fold its list of 16 runs")
 if errors:
     print("\n".join(errors), file=sys.stderr)
     sys.exit(1)

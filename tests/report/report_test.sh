@@ -7,7 +7,7 @@
 #   1. report.html exists, has no http:// or https:// anywhere, and every src/href is a
 #      relative path to a local file that exists or an id on the page; it shows every
 #      run, the four plots of each SAA run, hover's top-down view only, diagnostic
-#      images, and the verdicts;
+#      images, and the verdicts, before the provenance;
 #   2. headless Chromium renders it: a screenshot of the expected size with substantial
 #      non-white, multi-coloured content;
 #   3. every image loaded: the page's own script writes data-images-loaded and
@@ -87,6 +87,9 @@ for needle in ('id="run-tree_approach"', 'id="run-thrown_box"', 'id="run-hover"'
                "new (not in baseline)", 'class="pass"'):
     if needle not in text:
         errors.append(f"the page lacks {needle!r}")
+order = [text.find(f'<h2 id="{i}">') for i in ("regression", "summary", "runs", "provenance")]
+if min(order) < 0 or order != sorted(order) or 'id="campaign"' in text:
+    errors.append(f"a suite's page is not regression, summary, runs, provenance (and no campaign): {order}")
 if errors:
     print("\n".join(errors), file=sys.stderr)
     sys.exit(1)
