@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <set>
@@ -18,6 +19,7 @@
 #include "sim/scenario/scenario.h"
 
 namespace saa::sim {
+namespace fs = std::filesystem;
 namespace {
 
 // One --by: the key as given and its bin count.
@@ -166,6 +168,26 @@ Axis DrawnAxis(const std::string& key, int bins, const std::vector<const Campaig
   return a;
 }
 
+// The scenario file a run recorded or, when it has moved (a checkout flown elsewhere),
+// the file at the same path's tail below the working directory
+// (/elsewhere/scenarios/campaigns/x.yaml -> scenarios/campaigns/x.yaml, then
+// campaigns/x.yaml, then x.yaml); note says which when it is not the recorded one.
+std::string ScenarioFile(const std::string& recorded, std::string* note) {
+  std::error_code ec;
+  if (fs::is_regular_file(recorded, ec)) return recorded;
+  const fs::path p(recorded);
+  std::vector<fs::path> parts(p.begin(), p.end());
+  for (size_t i = 1; i < parts.size(); ++i) {
+    fs::path tail;
+    for (size_t j = i; j < parts.size(); ++j) tail /= parts[j];
+    if (fs::is_regular_file(tail, ec)) {
+      *note = "read from " + tail.string() + ": the recorded " + recorded + " is gone";
+      return tail.string();
+    }
+  }
+  return recorded;  // LoadScenario says it cannot be opened
+}
+
 // The axis of key in one scenario's runs, from the range or choices its file declares.
 Axis ScenarioAxis(const std::string& key, int bins, const std::vector<const CampaignRun*>& runs) {
   const CampaignRun* first = nullptr;
@@ -173,17 +195,23 @@ Axis ScenarioAxis(const std::string& key, int bins, const std::vector<const Camp
     if (!first && !r->scenario_file.empty()) first = r;
   }
   if (!first) return DrawnAxis(key, bins, runs, "the runs record no scenario_file");
+  std::string note;
+  const std::string file = ScenarioFile(first->scenario_file, &note);
   std::optional<Declared> d;
   try {
-    d = DeclaredFor(LoadScenario(first->scenario_file, first->sets), key);
+    d = DeclaredFor(LoadScenario(file, first->sets), key);
   } catch (const std::exception& e) {
     return DrawnAxis(key, bins, runs, std::string("the scenario could not be read: ") + e.what());
   }
-  if (!d) return DrawnAxis(key, bins, runs, first->scenario_file + " declares no range or choices for it");
-  if (d->range) return Axis::Bins(d->range->first, d->range->second, bins, "declared");
+  if (!d) return DrawnAxis(key, bins, runs, file + " declares no range or choices for it");
   Axis a;
-  a.labels = d->choices;
-  a.from = "declared";
+  if (d->range) {
+    a = Axis::Bins(d->range->first, d->range->second, bins, "declared");
+  } else {
+    a.labels = d->choices;
+    a.from = "declared";
+  }
+  a.note = note;
   return a;
 }
 

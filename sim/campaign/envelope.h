@@ -3,9 +3,11 @@
 // the scenario declares for the key (speed_mps: [1, 6] in 5 bins: [1, 2), [2, 3), ...,
 // [5, 6]), read from the scenario file each run records (scenario_file, with its --set
 // overrides but not its draws), so every campaign of that scenario has the same cells;
-// a key drawn from choices has a cell per choice, in the declared order. When the
-// scenario file cannot be read (moved since the runs flew), the bins span the drawn
-// values instead, and the printout and stats_by.json say so.
+// a key drawn from choices has a cell per choice, in the declared order. A recorded
+// file that is gone (the checkout flown elsewhere) is looked for at the same path's
+// tail below the working directory (scenarios/campaigns/x.yaml); when no file can be
+// read, the bins span the drawn values instead. The printout and stats_by.json say
+// which.
 #pragma once
 
 #include <string>

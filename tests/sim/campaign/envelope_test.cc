@@ -1,6 +1,7 @@
 // `saa_sim stats --by`: bins follow the range the runs' scenario declares (not the
 // drawn values' extremes), the scenario loaded with the runs' --set overrides but not
 // their draws; a key drawn from choices has a cell per choice in the declared order;
+// a moved scenario file is found at its path's tail below the working directory;
 // without a readable scenario file the bins span the drawn values and say why.
 #include <gtest/gtest.h>
 
@@ -82,6 +83,19 @@ TEST_F(Envelope, TheRunsSetsApplyButNotTheirDraws) {
   const nlohmann::json b = Stats("--by speed_mps:3");
   EXPECT_EQ(b["bins"]["throw_small"]["encounter.speed_mps"]["labels"],
             nlohmann::json::array({"[3, 5)", "[5, 7)", "[7, 9]"}));
+}
+
+TEST_F(Envelope, AMovedScenarioFileIsFoundBelowTheWorkingDirectory) {
+  // Flown from a checkout at /gone; stats runs in this one's root.
+  Run("r0", 3.2, "0", false, "/gone/checkout/tests/data/scenarios/throw_small.yaml");
+  const auto [code, text] = saa::testing::RunSaaSim("stats " + dir_.string() + " --by speed_mps:2",
+                                                    saa::testing::Capture::kBoth, "cd " SAA_SOURCE_DIR " &&");
+  ASSERT_EQ(code, 0) << text;
+  const nlohmann::json axis = Read(dir_ / "stats_by.json")["bins"]["throw_small"]["encounter.speed_mps"];
+  EXPECT_EQ(axis["from"], "declared");
+  EXPECT_EQ(axis["labels"], nlohmann::json::array({"[3, 4)", "[4, 5]"}));
+  EXPECT_EQ(axis["note"], "read from tests/data/scenarios/throw_small.yaml: the recorded "
+                          "/gone/checkout/tests/data/scenarios/throw_small.yaml is gone");
 }
 
 TEST_F(Envelope, WithoutTheScenarioFileTheDrawnValuesSpanTheBinsAndSaySo) {
