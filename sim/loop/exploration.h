@@ -44,7 +44,8 @@ class Exploration {
   double ExploredFraction() const;
 
   // Metrics into j; files (name, bytes) for the run folder: map.bt, explored.csv,
-  // map2d.png (grid, flown path, goals, replans), map3d_top.png.
+  // map2d.png (grid, flown path, goals, replans), map3d_top.png (the 3D map's top
+  // view by height), each with a title, axes in metres and a colour key.
   void Finish(const mjData* d, const std::vector<Eigen::Vector3d>& flown_W, nlohmann::json* j,
               std::vector<std::pair<std::string, std::string>>* files) const;
 
