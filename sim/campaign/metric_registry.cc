@@ -145,7 +145,7 @@ void AddRecords(std::vector<MetricInfo>* r) {
   near.fallback = MetricsConfig{}.near_miss_m;
   r->push_back(near);
   MetricInfo bubble = Info("bubble_radius_m", "m", "the safety bubble s the run used");
-  bubble.fallback = avoid::AvoidParams{}.bubble_radius_m;
+  bubble.fallback = SaaConfig{}.bubble_radius_m;
   r->push_back(bubble);
   r->push_back(Info("collisions", "", "each collision's onset: time_s, vehicle_geom, other_geom"));
   r->push_back(Info("ground_contacts", "", "each ground contact's onset, as collisions"));

@@ -87,7 +87,7 @@ TEST(MetricRegistry, ListedValuesAndDefaultsAreTheOnesRunsUse) {
   }
   EXPECT_EQ(FindMetric("failure_class")->values, classes);
   EXPECT_EQ(FindMetric("near_miss_m")->fallback, MetricsConfig{}.near_miss_m);
-  EXPECT_EQ(FindMetric("bubble_radius_m")->fallback, SaaConfig{}.params.avoid.bubble_radius_m);
+  EXPECT_EQ(FindMetric("bubble_radius_m")->fallback, SaaConfig{}.bubble_radius_m);
   const nlohmann::json j = MetricRegistryJson();
   bool seen = false;
   for (const auto& m : j) {
