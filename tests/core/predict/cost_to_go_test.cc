@@ -69,8 +69,8 @@ TEST(CostToGoTest, AroundAColumnTheCostIsItsGeodesicWithinTheLatticesError) {
   const std::vector<Eigen::Vector3d> cells = Column(3, 0, 0.2, -2, 6);
   const CostToGo ctg(centre, goal, cells);
   const double R_in = 1.75, R_out = 1.75 + 0.2;
-  for (const Eigen::Vector2d xy : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.5, 0.3),
-                                   Eigen::Vector2d(1.0, -0.2), Eigen::Vector2d(-1, 0.8)}) {
+  for (const Eigen::Vector2d& xy : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.5, 0.3),
+                                    Eigen::Vector2d(1.0, -0.2), Eigen::Vector2d(-1, 0.8)}) {
     const Eigen::Vector3d x(xy.x(), xy.y(), 2);
     ASSERT_FALSE(ctg.LineOfSight(x));
     const double lo = Geodesic2d(xy, goal.head<2>(), Eigen::Vector2d(3, 0), R_in);
