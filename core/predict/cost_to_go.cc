@@ -48,15 +48,22 @@ void CostToGo::Build(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& goa
   penalty_m_ = n * h * std::sqrt(3.0);  // longer than any path through the lattice
   blocked_.assign(n, 0);
   dist_.assign(n, std::numeric_limits<double>::infinity());
+  BlockNodes();
+  open_.clear();
+  SeedAroundGoal();
+  if (open_.empty()) SeedExitFaces();
+  Propagate();
+}
 
-  // Blocked: below the floor, or within the clearance of a static cell centre.
+void CostToGo::BlockNodes() {
+  const double h = params_.cell_m;
   for (int k = 0; k < dims_.z(); ++k) {
-    if (NodePosition({0, 0, k}).z() >= p.floor_z_W) continue;
+    if (NodePosition({0, 0, k}).z() >= params_.floor_z_W) continue;
     for (int j = 0; j < dims_.y(); ++j) {
       for (int i = 0; i < dims_.x(); ++i) blocked_[Index({i, j, k})] = 1;
     }
   }
-  const double r = p.clearance_m, r2 = r * r;
+  const double r = params_.clearance_m, r2 = r * r;
   for (const Eigen::Vector3d& c : cells_W_) {
     const Eigen::Vector3d lo = (c - origin_ - Eigen::Vector3d::Constant(r)) / h;
     const Eigen::Vector3d hi = (c - origin_ + Eigen::Vector3d::Constant(r)) / h;
@@ -70,57 +77,59 @@ void CostToGo::Build(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& goa
       }
     }
   }
+}
 
-  // Seeds. The heap works as std::priority_queue with std::greater, in storage kept.
-  using Entry = std::pair<double, int>;
-  std::vector<Entry>& open = open_;
-  open.clear();
-  const auto push = [&](const Entry& e) {
-    open.push_back(e);
-    std::push_heap(open.begin(), open.end(), std::greater<Entry>());
-  };
-  const auto seed = [&](const Eigen::Vector3i& ijk) {
-    const int id = Index(ijk);
-    if (blocked_[id]) return;
-    const double d = (NodePosition(ijk) - goal_W_).norm();
-    if (d < dist_[id]) {
-      dist_[id] = d;
-      push({d, id});
-    }
-  };
-  const Eigen::Vector3d g = (goal_W_ - origin_) / h;
+void CostToGo::Push(double d, int id) {
+  open_.push_back({d, id});
+  std::push_heap(open_.begin(), open_.end(), std::greater<std::pair<double, int>>());
+}
+
+void CostToGo::Seed(const Eigen::Vector3i& ijk) {
+  const int id = Index(ijk);
+  if (blocked_[id]) return;
+  const double d = (NodePosition(ijk) - goal_W_).norm();
+  if (d < dist_[id]) {
+    dist_[id] = d;
+    Push(d, id);
+  }
+}
+
+void CostToGo::SeedAroundGoal() {
+  const Eigen::Vector3d g = (goal_W_ - origin_) / params_.cell_m;
   const bool goal_inside = (g.array() >= -0.5).all() && (g.array() <= dims_.cast<double>().array() - 0.5).all();
-  if (goal_inside) {
-    const Eigen::Vector3i c = g.array().round().cast<int>();
-    for (int dk = -1; dk <= 1; ++dk) {
-      for (int dj = -1; dj <= 1; ++dj) {
-        for (int di = -1; di <= 1; ++di) {
-          const Eigen::Vector3i ijk = c + Eigen::Vector3i(di, dj, dk);
-          if (Inside(ijk)) seed(ijk);
-        }
+  if (!goal_inside) return;
+  const Eigen::Vector3i c = g.array().round().cast<int>();
+  for (int dk = -1; dk <= 1; ++dk) {
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const Eigen::Vector3i ijk = c + Eigen::Vector3i(di, dj, dk);
+        if (Inside(ijk)) Seed(ijk);
       }
     }
   }
-  if (open.empty()) {
-    // The faces whose outward normal has the goal ahead: a straight line leaving a box
-    // through a face it heads out of never comes back in.
-    for (int k = 0; k < dims_.z(); ++k) {
-      for (int j = 0; j < dims_.y(); ++j) {
-        for (int i = 0; i < dims_.x(); ++i) {
-          const Eigen::Vector3i ijk(i, j, k);
-          const Eigen::Vector3d x = NodePosition(ijk);
-          bool exit = false;
-          for (int a = 0; a < 3 && !exit; ++a) {
-            if (ijk(a) == 0 && goal_W_(a) < x(a)) exit = true;
-            if (ijk(a) == dims_(a) - 1 && goal_W_(a) > x(a)) exit = true;
-          }
-          if (exit) seed(ijk);
-        }
-      }
-    }
-  }
+}
 
-  // Dijkstra over the 26 neighbours.
+void CostToGo::SeedExitFaces() {
+  // The faces whose outward normal has the goal ahead: a straight line leaving a box
+  // through a face it heads out of never comes back in.
+  for (int k = 0; k < dims_.z(); ++k) {
+    for (int j = 0; j < dims_.y(); ++j) {
+      for (int i = 0; i < dims_.x(); ++i) {
+        const Eigen::Vector3i ijk(i, j, k);
+        const Eigen::Vector3d x = NodePosition(ijk);
+        bool exit = false;
+        for (int a = 0; a < 3 && !exit; ++a) {
+          if (ijk(a) == 0 && goal_W_(a) < x(a)) exit = true;
+          if (ijk(a) == dims_(a) - 1 && goal_W_(a) > x(a)) exit = true;
+        }
+        if (exit) Seed(ijk);
+      }
+    }
+  }
+}
+
+void CostToGo::Propagate() {
+  const double h = params_.cell_m;
   std::array<std::pair<Eigen::Vector3i, double>, 26> steps;
   int num_steps = 0;
   for (int dk = -1; dk <= 1; ++dk) {
@@ -132,6 +141,8 @@ void CostToGo::Build(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& goa
       }
     }
   }
+  using Entry = std::pair<double, int>;
+  std::vector<Entry>& open = open_;
   while (!open.empty()) {
     std::pop_heap(open.begin(), open.end(), std::greater<Entry>());
     const auto [d, id] = open.back();
@@ -144,7 +155,7 @@ void CostToGo::Build(const Eigen::Vector3d& centre_W, const Eigen::Vector3d& goa
       const int nid = Index(nb);
       if (blocked_[nid] || d + len >= dist_[nid]) continue;
       dist_[nid] = d + len;
-      push({dist_[nid], nid});
+      Push(dist_[nid], nid);
     }
   }
 }

@@ -74,6 +74,15 @@ class CostToGo {
   bool Inside(const Eigen::Vector3i& ijk) const {
     return (ijk.array() >= 0).all() && (ijk.array() < dims_.array()).all();
   }
+  // Build's stages, in order.
+  void BlockNodes();  // below the floor, or within the clearance of a static cell centre
+  // Seeds: the free nodes next to a goal inside the lattice, else the faces it lies beyond.
+  void SeedAroundGoal();
+  void SeedExitFaces();
+  void Seed(const Eigen::Vector3i& ijk);  // a free node at its distance to the goal
+  // open_ works as std::priority_queue with std::greater, in storage kept.
+  void Push(double d, int id);
+  void Propagate();  // Dijkstra over the 26 neighbours
 
   CostToGoParams params_;
   Eigen::Vector3d goal_W_ = Eigen::Vector3d::Zero();

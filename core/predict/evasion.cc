@@ -29,6 +29,84 @@ double SegmentDistance2(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return (a + u * d).squaredNorm();
 }
 
+// cand = the candidates around V_n; with a current setpoint and the same threats, only
+// those within the reach of it (the setpoint itself if none is).
+void OfferCandidates(const EvasionInput& in, const EvasionParams& p, std::vector<Eigen::Vector3d>& cand) {
+  EvasionCandidates(in.p_d_W, in.t_star_s, p, cand);
+  if (in.current_setpoint_W && in.same_threats) {
+    const Eigen::Vector3d cur = *in.current_setpoint_W;
+    std::erase_if(cand, [&](const Eigen::Vector3d& v) { return (v - cur).norm() > p.max_reach_m; });
+    if (cand.empty()) cand.push_back(cur);
+  }
+}
+
+// One choice's costs and rollouts.
+struct Chooser {
+  const EvasionInput& in;
+  const EvasionParams& p;
+  EvasionWorkspace& work;
+  // The current manoeuvre's offset from V_n (zero: none, no side to keep).
+  Eigen::Vector3d cur_off = in.current_setpoint_W ? Eigen::Vector3d(*in.current_setpoint_W - in.p_d_W)
+                                                  : Eigen::Vector3d::Zero();
+
+  // v's cost to go, with the penalties for changing sides and for a blind direction.
+  double Cost(const Eigen::Vector3d& v, bool is_current) const {
+    double c = in.cost_to_go ? in.cost_to_go(v) : (v - in.waypoint_W).norm();
+    const Eigen::Vector3d off = v - in.p_d_W;
+    if (!is_current && off.dot(cur_off) < 0) c += p.side_penalty_m;
+    if (in.covered && off.squaredNorm() > 0 && !in.covered(off.normalized()))
+      c += p.blind_penalty_m;
+    return c;
+  }
+  // The predicted clearance flying toward v, counted in r.rollouts.
+  Clearance Roll(const Eigen::Vector3d& v, EvasionResult& r) const {
+    ++r.rollouts;
+    Rollout(in.reference, v, p.horizon_s, p.sample_s, p.reference, work.path);
+    return PredictedClearance(work.path, p.sample_s, in.moving, in.static_cells_W, p.clearance_cap_m,
+                              p.bubble_radius_m, p.static_cell_pad_m, work.dk);
+  }
+};
+
+void Fill(EvasionResult& r, const Eigen::Vector3d& v, const Clearance& c, double cost_m) {
+  r.setpoint_W = v;
+  r.clearance_m = c.min_m;
+  r.intrusion_ms = c.intrusion_ms;
+  r.cost_m = cost_m;
+}
+
+// None feasible, every candidate rolled out (work.clear) in work.order: the least
+// intrusion, then the largest clearance, then the cheaper; the current setpoint kept
+// unless that intrudes less by the hysteresis; a brake where every threat is static.
+void ChooseInfeasible(const Chooser& ch, EvasionResult& r) {
+  const EvasionInput& in = ch.in;
+  const std::vector<int>& order = ch.work.order;
+  const std::vector<Clearance>& clear = ch.work.clear;
+  int out = order.front();
+  for (int i : order) {
+    if (clear[i].intrusion_ms < clear[out].intrusion_ms - 1e-12 ||
+        (std::abs(clear[i].intrusion_ms - clear[out].intrusion_ms) <= 1e-12 &&
+         clear[i].min_m > clear[out].min_m)) {
+      out = i;
+    }
+  }
+  if (in.current_setpoint_W && !in.all_threats_static) {
+    const Clearance cc = ch.Roll(*in.current_setpoint_W, r);
+    if (cc.intrusion_ms <= clear[out].intrusion_ms + ch.p.intrusion_hysteresis_ms) {
+      r.kind = EvasionKind::kEvade;
+      Fill(r, *in.current_setpoint_W, cc, ch.Cost(*in.current_setpoint_W, true));
+      r.kept_current = true;
+      return;
+    }
+  }
+  if (in.all_threats_static) {
+    r.kind = EvasionKind::kBrake;
+    Fill(r, in.reference.p, ch.Roll(in.reference.p, r), ch.Cost(in.reference.p, false));
+    return;
+  }
+  r.kind = EvasionKind::kEvade;
+  Fill(r, ch.work.candidates[out], clear[out], ch.work.cost[out]);
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector3d> EvasionCandidates(const Eigen::Vector3d& p_d, double t_star_s,
@@ -137,35 +215,13 @@ EvasionResult ChooseEvasion(const EvasionInput& in, const EvasionParams& p) {
 EvasionResult ChooseEvasion(const EvasionInput& in, const EvasionParams& p, EvasionWorkspace& work) {
   Check(p);
   std::vector<Eigen::Vector3d>& cand = work.candidates;
-  EvasionCandidates(in.p_d_W, in.t_star_s, p, cand);
-  if (in.current_setpoint_W && in.same_threats) {
-    const Eigen::Vector3d cur = *in.current_setpoint_W;
-    std::erase_if(cand, [&](const Eigen::Vector3d& v) { return (v - cur).norm() > p.max_reach_m; });
-    if (cand.empty()) cand.push_back(cur);
-  }
-  // The current manoeuvre's offset from V_n (zero: none, no side to keep).
-  const Eigen::Vector3d cur_off = in.current_setpoint_W
-                                      ? Eigen::Vector3d(*in.current_setpoint_W - in.p_d_W)
-                                      : Eigen::Vector3d::Zero();
-  const auto cost_of = [&](const Eigen::Vector3d& v, bool is_current) {
-    double c = in.cost_to_go ? in.cost_to_go(v) : (v - in.waypoint_W).norm();
-    const Eigen::Vector3d off = v - in.p_d_W;
-    if (!is_current && off.dot(cur_off) < 0) c += p.side_penalty_m;
-    if (in.covered && off.squaredNorm() > 0 && !in.covered(off.normalized()))
-      c += p.blind_penalty_m;
-    return c;
-  };
+  OfferCandidates(in, p, cand);
+  const Chooser ch{in, p, work};
   EvasionResult r;
   r.candidates = static_cast<int>(cand.size());
-  const auto clearance_of = [&](const Eigen::Vector3d& v) {
-    ++r.rollouts;
-    Rollout(in.reference, v, p.horizon_s, p.sample_s, p.reference, work.path);
-    return PredictedClearance(work.path, p.sample_s, in.moving, in.static_cells_W, p.clearance_cap_m,
-                              p.bubble_radius_m, p.static_cell_pad_m, work.dk);
-  };
   std::vector<double>& cost = work.cost;
   cost.resize(cand.size());
-  for (size_t i = 0; i < cand.size(); ++i) cost[i] = cost_of(cand[i], false);
+  for (size_t i = 0; i < cand.size(); ++i) cost[i] = ch.Cost(cand[i], false);
   std::vector<int>& order = work.order;
   order.resize(cand.size());
   std::iota(order.begin(), order.end(), 0);
@@ -179,56 +235,25 @@ EvasionResult ChooseEvasion(const EvasionInput& in, const EvasionParams& p, Evas
   int best = -1;
   for (int i : order) {
     if (best >= 0 && cost[i] > cost[best] + 1e-9) break;
-    clear[i] = clearance_of(cand[i]);
+    clear[i] = ch.Roll(cand[i], r);
     if (Feasible(clear[i], p.bubble_radius_m) && (best < 0 || clear[i].min_m > clear[best].min_m))
       best = i;
   }
-  const auto fill = [&](const Eigen::Vector3d& v, const Clearance& c, double cost_m) {
-    r.setpoint_W = v;
-    r.clearance_m = c.min_m;
-    r.intrusion_ms = c.intrusion_ms;
-    r.cost_m = cost_m;
-  };
   if (best >= 0) {
     r.kind = EvasionKind::kEvade;
     r.feasible = true;
-    fill(cand[best], clear[best], cost[best]);
+    Fill(r, cand[best], clear[best], cost[best]);
     if (in.current_setpoint_W) {
-      const Clearance cc = clearance_of(*in.current_setpoint_W);
-      const double ccost = cost_of(*in.current_setpoint_W, true);
+      const Clearance cc = ch.Roll(*in.current_setpoint_W, r);
+      const double ccost = ch.Cost(*in.current_setpoint_W, true);
       if (Feasible(cc, p.bubble_radius_m) && ccost <= cost[best] + p.hysteresis_m) {
-        fill(*in.current_setpoint_W, cc, ccost);
+        Fill(r, *in.current_setpoint_W, cc, ccost);
         r.kept_current = true;
       }
     }
     return r;
   }
-  // None feasible: every candidate was rolled out; the least intrusion, then the
-  // largest clearance, then the cheaper.
-  int out = order.front();
-  for (int i : order) {
-    if (clear[i].intrusion_ms < clear[out].intrusion_ms - 1e-12 ||
-        (std::abs(clear[i].intrusion_ms - clear[out].intrusion_ms) <= 1e-12 &&
-         clear[i].min_m > clear[out].min_m)) {
-      out = i;
-    }
-  }
-  if (in.current_setpoint_W && !in.all_threats_static) {
-    const Clearance cc = clearance_of(*in.current_setpoint_W);
-    if (cc.intrusion_ms <= clear[out].intrusion_ms + p.intrusion_hysteresis_ms) {
-      r.kind = EvasionKind::kEvade;
-      fill(*in.current_setpoint_W, cc, cost_of(*in.current_setpoint_W, true));
-      r.kept_current = true;
-      return r;
-    }
-  }
-  if (in.all_threats_static) {
-    r.kind = EvasionKind::kBrake;
-    fill(in.reference.p, clearance_of(in.reference.p), cost_of(in.reference.p, false));
-    return r;
-  }
-  r.kind = EvasionKind::kEvade;
-  fill(cand[out], clear[out], cost[out]);
+  ChooseInfeasible(ch, r);
   return r;
 }
 

@@ -79,7 +79,6 @@ PredictiveDecision PredictiveSaa::Step(const PredictiveInput& in) {
 
 void PredictiveSaa::Step(const PredictiveInput& in, PredictiveDecision& d) {
   if (!in.layout) throw std::invalid_argument("PredictiveSaa::Step: no grid layout");
-  const grid::GridLayout& layout = *in.layout;
   d.kind = avoid::AvoidKind::kContinue;
   d.setpoint_W.setZero();
   d.restarted = false;
@@ -87,6 +86,30 @@ void PredictiveSaa::Step(const PredictiveInput& in, PredictiveDecision& d) {
   d.threats.clear();
   d.d_free = {};
   d.times = {};
+  const Eigen::Isometry3d X_GW = in.X_WG.inverse();
+  TrackObjects(in, X_GW, d);
+  const ThreatSummary threats = AssessThreats(in, d);
+  GovernorInputs(in, X_GW, d);
+  switch (NextStage(in, d.threats.empty())) {
+    case Stage::kHold:
+      d.kind = braking_ ? avoid::AvoidKind::kBrake : avoid::AvoidKind::kAvoid;
+      d.setpoint_W = current_setpoint_W_;
+      break;
+    case Stage::kContinue:
+      d.kind = avoid::AvoidKind::kContinue;
+      d.setpoint_W = in.waypoint_W;
+      evading_ = braking_ = false;
+      break;
+    case Stage::kEvade:
+      Evade(in, threats, d);
+      break;
+  }
+  CopyTracks(d.tracks);
+}
+
+void PredictiveSaa::TrackObjects(const PredictiveInput& in, const Eigen::Isometry3d& X_GW,
+                                 PredictiveDecision& d) {
+  const grid::GridLayout& layout = *in.layout;
   auto t0 = std::chrono::steady_clock::now();
   GroupObjects(in.probable_cells, layout, in.X_WG, params_.objects, d.objects, object_work_);
   d.times.objects_ms = MsSince(t0);
@@ -94,7 +117,6 @@ void PredictiveSaa::Step(const PredictiveInput& in, PredictiveDecision& d) {
   // Observable now: inside a pair's view and depth range, and inside the ROI, the only
   // place objects come from.
   t0 = std::chrono::steady_clock::now();
-  const Eigen::Isometry3d X_GW = in.X_WG.inverse();
   // One pointer captured, so that std::function keeps it without allocating.
   const struct {
     const Eigen::Isometry3d& X_GW;
@@ -109,18 +131,17 @@ void PredictiveSaa::Step(const PredictiveInput& in, PredictiveDecision& d) {
   };
   tracker_.Step(in.t_s, d.objects, in.p_WB, sees);
   d.times.track_ms = MsSince(t0);
+}
 
-  // Threats: moving tracks by their closest approach; static and tentative tracks by
-  // their cells (a tentative track is a probable object the paper would already test).
-  t0 = std::chrono::steady_clock::now();
+PredictiveSaa::ThreatSummary PredictiveSaa::AssessThreats(const PredictiveInput& in, PredictiveDecision& d) {
+  const auto t0 = std::chrono::steady_clock::now();
   std::vector<MovingObstacle>& moving = moving_;
   moving.clear();
   std::vector<Eigen::Vector3d>& static_cells = static_cells_;  // static and tentative tracks'
   static_cells.clear();
   std::vector<Eigen::Vector3d>& confirmed_static_cells = confirmed_static_cells_;  // static tracks' only
   confirmed_static_cells.clear();
-  double t_star = std::numeric_limits<double>::infinity();
-  bool all_static = true;
+  ThreatSummary out{std::numeric_limits<double>::infinity(), true};
   for (const Track& t : tracker_.tracks()) {
     const bool is_moving = t.state != TrackState::kTentative && !t.is_static;
     ThreatEntry e;
@@ -143,88 +164,80 @@ void PredictiveSaa::Step(const PredictiveInput& in, PredictiveDecision& d) {
       }
     }
     if (e.verdict.threat) {
-      t_star = std::min(t_star, e.verdict.cpa.t_star_s);
-      all_static = all_static && !is_moving;
+      out.t_star_s = std::min(out.t_star_s, e.verdict.cpa.t_star_s);
+      out.all_static = out.all_static && !is_moving;
       d.threats.push_back(e);
     }
   }
   d.times.threat_ms = MsSince(t0);
+  return out;
+}
 
-  // Governor inputs: free distance per direction, bounded by the ROI where covered.
-  t0 = std::chrono::steady_clock::now();
-  {
-    std::vector<Eigen::Vector3d>& rel = rel_;
-    rel.clear();
-    for (const Eigen::Vector3d& c : static_cells) {
-      const Eigen::Vector3d x = c - in.p_WB;
-      const double r = x.norm();
-      rel.push_back(r > params_.static_cell_pad_m
-                        ? Eigen::Vector3d(x * ((r - params_.static_cell_pad_m) / r))
-                        : Eigen::Vector3d::Zero());  // inside the pad: every direction
-    }
-    for (const Track& t : tracker_.tracks()) {
-      if (t.state != TrackState::kTentative && !t.is_static) rel.push_back(t.nearest_W - in.p_WB);
-    }
-    DirectionFlags covered;
-    const auto& dirs = CubeDirections();
-    // Known free up to the ROI's faces (objects exist only inside it); G is yaw-turned,
-    // so the W-aligned directions are rotated into G for the face distances.
-    DirectionArray sensed;
-    for (int k = 0; k < kNumDirections; ++k) {
-      const Eigen::Vector3d u_G = X_GW.linear() * dirs[k];
-      double r = std::numeric_limits<double>::infinity();
-      for (int i = 0; i < 3; ++i) {
-        if (std::abs(u_G(i)) > 1e-12) r = std::min(r, layout.roi_half_m(i) / std::abs(u_G(i)));
-      }
-      sensed[k] = r;
-    }
-    for (int k = 0; k < kNumDirections; ++k) {
-      covered[k] = coverage_.CoversDirection_B(in.R_WB.transpose() * dirs[k]);
-    }
-    d.d_free = FreeDistances(rel, covered, sensed, params_.governor);
+void PredictiveSaa::GovernorInputs(const PredictiveInput& in, const Eigen::Isometry3d& X_GW,
+                                   PredictiveDecision& d) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<Eigen::Vector3d>& rel = rel_;
+  rel.clear();
+  for (const Eigen::Vector3d& c : static_cells_) {
+    const Eigen::Vector3d x = c - in.p_WB;
+    const double r = x.norm();
+    rel.push_back(r > params_.static_cell_pad_m
+                      ? Eigen::Vector3d(x * ((r - params_.static_cell_pad_m) / r))
+                      : Eigen::Vector3d::Zero());  // inside the pad: every direction
   }
+  for (const Track& t : tracker_.tracks()) {
+    if (t.state != TrackState::kTentative && !t.is_static) rel.push_back(t.nearest_W - in.p_WB);
+  }
+  DirectionFlags covered;
+  const auto& dirs = CubeDirections();
+  // Known free up to the ROI's faces (objects exist only inside it); G is yaw-turned,
+  // so the W-aligned directions are rotated into G for the face distances.
+  DirectionArray sensed;
+  for (int k = 0; k < kNumDirections; ++k) {
+    const Eigen::Vector3d u_G = X_GW.linear() * dirs[k];
+    double r = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(u_G(i)) > 1e-12) r = std::min(r, in.layout->roi_half_m(i) / std::abs(u_G(i)));
+    }
+    sensed[k] = r;
+  }
+  for (int k = 0; k < kNumDirections; ++k) {
+    covered[k] = coverage_.CoversDirection_B(in.R_WB.transpose() * dirs[k]);
+  }
+  d.d_free = FreeDistances(rel, covered, sensed, params_.governor);
   d.times.governor_ms = MsSince(t0);
+}
 
-  // The reference being flown: the caller's when it says (its evasion started when the
-  // decision took effect, a latency after this model's), else this model of it.
-  const auto flown_now = [&] {
-    if (in.flown_reference) return *in.flown_reference;
-    if (evading_) return reference_.StateAt(in.t_s);
-    RefState m;
-    m.p = in.p_WB;
-    m.v = in.v_WB_W;
-    return m;
-  };
+RefState PredictiveSaa::FlownNow(const PredictiveInput& in) {
+  if (in.flown_reference) return *in.flown_reference;
+  if (evading_) return reference_.StateAt(in.t_s);
+  RefState m;
+  m.p = in.p_WB;
+  m.v = in.v_WB_W;
+  return m;
+}
+
+PredictiveSaa::Stage PredictiveSaa::NextStage(const PredictiveInput& in, bool no_threats) {
+  if (!no_threats) return Stage::kEvade;
+  if (!evading_) return Stage::kContinue;
+  const RefState now = FlownNow(in);
+  const bool settling = now.v.norm() >= params_.settle_speed_mps ||
+                        (now.p - current_setpoint_W_).norm() >= params_.settle_distance_m;
+  const bool clear = params_.early_resume && ClearToResume(in, moving_, confirmed_static_cells_);
   // Going round static cells: with the threats gone but the way on to the waypoint still
   // blocked, the next setpoint along the way round is chosen now, instead of stopping at
   // this one and being threatened again on resuming (a wall took a side-step a cycle).
-  bool go_on = false;
-  if (d.threats.empty() && evading_) {
-    const RefState now = flown_now();
-    const bool settling = now.v.norm() >= params_.settle_speed_mps ||
-                          (now.p - current_setpoint_W_).norm() >= params_.settle_distance_m;
-    const bool clear = params_.early_resume && ClearToResume(in, moving, confirmed_static_cells);
-    // Only while the manoeuvre is under way: one that has settled (the next setpoint
-    // was this one) resumes as before, so the drone never waits in front of a blocked way.
-    go_on = settling && params_.early_resume && params_.go_around && !clear && moving.empty() &&
-            !confirmed_static_cells.empty();
-    if (settling && !clear && !go_on) {
-      d.kind = braking_ ? avoid::AvoidKind::kBrake : avoid::AvoidKind::kAvoid;
-      d.setpoint_W = current_setpoint_W_;
-      CopyTracks(d.tracks);
-      return;
-    }
-  }
-  if (d.threats.empty() && !go_on) {
-    d.kind = avoid::AvoidKind::kContinue;
-    d.setpoint_W = in.waypoint_W;
-    evading_ = braking_ = false;
-    CopyTracks(d.tracks);
-    return;
-  }
+  // Only while the manoeuvre is under way: one that has settled (the next setpoint
+  // was this one) resumes as before, so the drone never waits in front of a blocked way.
+  const bool go_on = settling && params_.early_resume && params_.go_around && !clear && moving_.empty() &&
+                     !confirmed_static_cells_.empty();
+  if (go_on) return Stage::kEvade;
+  return settling && !clear ? Stage::kHold : Stage::kContinue;
+}
 
-  t0 = std::chrono::steady_clock::now();
-  const RefState start = flown_now();
+void PredictiveSaa::Evade(const PredictiveInput& in, const ThreatSummary& threats, PredictiveDecision& d) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const RefState start = FlownNow(in);
   EvasionParams ep = params_.evasion;
   ep.static_cell_pad_m = params_.static_cell_pad_m;
   ep.floor_z_W = in.p_WB.z() - in.altitude_m + params_.min_altitude_m;
@@ -232,10 +245,10 @@ void PredictiveSaa::Step(const PredictiveInput& in, PredictiveDecision& d) {
   ei.reference = start;
   ei.p_d_W = in.p_WB;
   ei.waypoint_W = in.waypoint_W;
-  ei.moving = moving;
-  ei.static_cells_W = static_cells;
-  ei.t_star_s = t_star;
-  ei.all_threats_static = all_static;
+  ei.moving = moving_;
+  ei.static_cells_W = static_cells_;
+  ei.t_star_s = threats.t_star_s;
+  ei.all_threats_static = threats.all_static;
   if (evading_) ei.current_setpoint_W = current_setpoint_W_;
   std::vector<int>& ids = ids_;
   ids.clear();
@@ -247,13 +260,13 @@ void PredictiveSaa::Step(const PredictiveInput& in, PredictiveDecision& d) {
     return coverage_.CoversDirection_B(in.R_WB.transpose() * u_W);
   };
   // The way around the static cells, on a lattice over the ROI (their only place).
-  if (params_.go_around && !static_cells.empty()) {
+  if (params_.go_around && !static_cells_.empty()) {
     CostToGoParams cp;
     cp.cell_m = ep.lattice_spacing_m;
-    cp.half_extent_m = layout.roi_half_m;
+    cp.half_extent_m = in.layout->roi_half_m;
     cp.clearance_m = ep.bubble_radius_m + ep.static_cell_pad_m;
     cp.floor_z_W = ep.floor_z_W;
-    to_go_.Build(in.p_WB, in.waypoint_W, static_cells, cp);
+    to_go_.Build(in.p_WB, in.waypoint_W, static_cells_, cp);
     ei.cost_to_go = [this](const Eigen::Vector3d& v_W) { return to_go_.At(v_W); };
   }
   d.evasion = ChooseEvasion(ei, ep, evasion_work_);
@@ -271,7 +284,6 @@ void PredictiveSaa::Step(const PredictiveInput& in, PredictiveDecision& d) {
   evading_ = true;
   current_setpoint_W_ = d.setpoint_W;
   d.times.evasion_ms = MsSince(t0);
-  CopyTracks(d.tracks);
 }
 
 }  // namespace saa::predict

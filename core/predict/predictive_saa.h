@@ -137,6 +137,30 @@ class PredictiveSaa {
   // tracks = the tracker's tracks, their elements' storage kept.
   void CopyTracks(std::vector<Track>& tracks);
 
+  // Step's stages, in order. The earliest threat's time of closest approach, and whether
+  // every threat is static (for the evasion's reach and its brake).
+  struct ThreatSummary {
+    double t_star_s;
+    bool all_static;
+  };
+  // d.objects, and the tracker stepped with the coverage of this frame's view.
+  void TrackObjects(const PredictiveInput& in, const Eigen::Isometry3d& X_GW, PredictiveDecision& d);
+  // d.threats: moving tracks by their closest approach; static and tentative tracks by
+  // their cells (a tentative track is a probable object the paper would already test).
+  // Fills moving_, static_cells_ and confirmed_static_cells_.
+  ThreatSummary AssessThreats(const PredictiveInput& in, PredictiveDecision& d);
+  // d.d_free: free distance per direction, bounded by the ROI where covered.
+  void GovernorInputs(const PredictiveInput& in, const Eigen::Isometry3d& X_GW, PredictiveDecision& d);
+  // What follows the threat test: hold the current manoeuvre, continue to the waypoint
+  // or choose an evasive setpoint.
+  enum class Stage { kHold, kContinue, kEvade };
+  Stage NextStage(const PredictiveInput& in, bool no_threats);
+  // The reference being flown: the caller's when it says (its evasion started when the
+  // decision took effect, a latency after this model's), else this model of it.
+  RefState FlownNow(const PredictiveInput& in);
+  // d's evasion, kind and setpoint; reference() restarted when the setpoint changed.
+  void Evade(const PredictiveInput& in, const ThreatSummary& threats, PredictiveDecision& d);
+
   PredictiveParams params_;
   Coverage coverage_;
   Tracker tracker_;

@@ -52,8 +52,17 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
   if (!(dt >= 0)) throw std::invalid_argument("Tracker::Step: time went backwards");
   started_ = true;
   last_t_s_ = t_s;
+  Predict(dt);
+  MeasurementNoise(objects, p_d_W);
+  GatePairs(objects);
+  Associate(objects.size());
+  UpdateTracks(t_s, objects, sees);
+  DeleteTracks(t_s);
+  BirthTracks(t_s, objects);
+  tracks_.swap(kept_);  // both keep their storage for the next frame
+}
 
-  // Time update: every track's filter, and its cells at the velocity it was reported with.
+void Tracker::Predict(double dt) {
   for (Track& t : tracks_) {
     t.kf.Predict(dt, params_.sigma_a_mps2);
     const Eigen::Vector3d shift = dt * t.v_W;
@@ -64,16 +73,17 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
     t.hit_bits <<= 1;
     ++t.age_frames;
   }
+}
 
-  std::vector<Eigen::Matrix3d>& R = R_;
-  R.resize(objects.size());
+void Tracker::MeasurementNoise(std::span<const Object> objects, const Eigen::Vector3d& p_d_W) {
+  R_.resize(objects.size());
   for (size_t i = 0; i < objects.size(); ++i) {
-    R[i] = CentroidCovariance(objects[i].centroid_W - p_d_W, params_.cell_m, params_.focal_px,
-                              params_.baseline_m, params_.sigma_d_px);
+    R_[i] = CentroidCovariance(objects[i].centroid_W - p_d_W, params_.cell_m, params_.focal_px,
+                               params_.baseline_m, params_.sigma_d_px);
   }
+}
 
-  // Admissible pairs: inside the gate (cost = the squared Mahalanobis distance), or, for
-  // a large track or object, touching cells (cost past every gated pair).
+void Tracker::GatePairs(std::span<const Object> objects) {
   std::vector<Pair>& pairs = pairs_;
   pairs.clear();
   const double touch = params_.touch_cells * params_.cell_m + 1e-9;
@@ -84,7 +94,7 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
     if (!t.cells_W.empty()) c_t /= static_cast<double>(t.cells_W.size());
     for (size_t i = 0; i < objects.size(); ++i) {
       const Object& o = objects[i];
-      const double d2 = t.kf.Mahalanobis2(o.centroid_W, R[i]);
+      const double d2 = t.kf.Mahalanobis2(o.centroid_W, R_[i]);
       if (d2 <= params_.gate_chi2) {
         pairs.push_back({d2, static_cast<int>(k), static_cast<int>(i)});
         continue;
@@ -99,29 +109,32 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
         pairs.push_back({params_.gate_chi2 + dc, static_cast<int>(k), static_cast<int>(i)});
     }
   }
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+}
+
+void Tracker::Associate(size_t num_objects) {
+  std::sort(pairs_.begin(), pairs_.end(), [](const Pair& a, const Pair& b) {
     if (a.cost != b.cost) return a.cost < b.cost;
     if (a.track != b.track) return a.track < b.track;
     return a.object < b.object;
   });
-  std::vector<int>& track_of = track_of_;
-  track_of.assign(objects.size(), -1);
-  std::vector<char>& track_used = track_used_;
-  track_used.assign(tracks_.size(), 0);
-  for (const Pair& p : pairs) {
-    if (track_used[p.track] || track_of[p.object] >= 0) continue;
-    track_used[p.track] = 1;
-    track_of[p.object] = p.track;
+  track_of_.assign(num_objects, -1);
+  track_used_.assign(tracks_.size(), 0);
+  for (const Pair& p : pairs_) {
+    if (track_used_[p.track] || track_of_[p.object] >= 0) continue;
+    track_used_[p.track] = 1;
+    track_of_[p.object] = p.track;
   }
+}
 
-  // Measurement update of matched tracks; life cycle of the others.
+void Tracker::UpdateTracks(double t_s, std::span<const Object> objects, const SeesWorldPoint& sees) {
+  const std::vector<int>& track_of = track_of_;
   for (size_t k = 0; k < tracks_.size(); ++k) {
     Track& t = tracks_[k];
-    if (track_used[k]) {
+    if (track_used_[k]) {
       const int i = static_cast<int>(
           std::find(track_of.begin(), track_of.end(), static_cast<int>(k)) - track_of.begin());
       const Object& o = objects[i];
-      t.kf.Update(o.centroid_W, R[i]);
+      t.kf.Update(o.centroid_W, R_[i]);
       t.object = i;
       t.hit_bits |= 1u;
       t.last_hit_s = t_s;
@@ -141,15 +154,14 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
     }
     Classify(t);
   }
+}
 
-  // Deletion: a tentative track that can no longer reach M hits in its first N frames; a
-  // coasting track past its coast time or seen-but-missed too often.
+void Tracker::DeleteTracks(double t_s) {
   std::vector<Track>& kept = kept_;
   kept.clear();
   // kept and tracks_ trade places every frame: each holds as many as the other has.
   kept.reserve(tracks_.capacity());
-  std::vector<int>& new_index = new_index_;
-  new_index.assign(tracks_.size(), -1);
+  new_index_.assign(tracks_.size(), -1);
   // Room for every track to die at once: spare_ grows only with the pool of tracks.
   spare_.reserve(spare_.size() + tracks_.size());
   for (size_t k = 0; k < tracks_.size(); ++k) {
@@ -162,16 +174,20 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
              t.unseen_in_view >= params_.unseen_in_view_frames;
     }
     if (!drop) {
-      new_index[k] = static_cast<int>(kept.size());
+      new_index_[k] = static_cast<int>(kept.size());
       kept.push_back(std::move(t));
     } else {
       spare_.push_back(std::move(t));  // its cell list's storage, for a later birth
     }
   }
+}
+
+void Tracker::BirthTracks(double t_s, std::span<const Object> objects) {
+  std::vector<Track>& kept = kept_;
   object_track_ids_.assign(objects.size(), -1);
   for (size_t i = 0; i < objects.size(); ++i) {
-    if (track_of[i] >= 0 && new_index[track_of[i]] >= 0) {
-      object_track_ids_[i] = kept[new_index[track_of[i]]].id;
+    if (track_of_[i] >= 0 && new_index_[track_of_[i]] >= 0) {
+      object_track_ids_[i] = kept[new_index_[track_of_[i]]].id;
       continue;
     }
     const Object& o = objects[i];
@@ -181,7 +197,7 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
       spare_.pop_back();
     }
     t.id = next_id_++;
-    t.kf = ConstantVelocityKalman(o.centroid_W, R[i], params_.sigma_v0_mps);
+    t.kf = ConstantVelocityKalman(o.centroid_W, R_[i], params_.sigma_v0_mps);
     t.object = static_cast<int>(i);
     t.last_hit_s = t_s;
     t.extent_m = o.extent_m;
@@ -193,7 +209,6 @@ void Tracker::Step(double t_s, std::span<const Object> objects, const Eigen::Vec
     object_track_ids_[i] = t.id;
     kept.push_back(std::move(t));
   }
-  tracks_.swap(kept);  // both keep their storage for the next frame
 }
 
 }  // namespace saa::predict

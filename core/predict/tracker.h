@@ -103,6 +103,20 @@ class Tracker {
   void Classify(Track& t) const;
   void AssignCells(Track& t, const Object& o);  // t's cells = o's
   double MinCellDistance(const Track& t, const Object& o) const;
+  // Step's stages, in order.
+  void Predict(double dt);  // time update: filters, and cells at the reported velocity
+  void MeasurementNoise(std::span<const Object> objects, const Eigen::Vector3d& p_d_W);  // R_
+  // pairs_: inside the gate (cost = the squared Mahalanobis distance), or, for a large
+  // track or object, touching cells (cost past every gated pair).
+  void GatePairs(std::span<const Object> objects);
+  void Associate(size_t num_objects);  // track_of_, track_used_: greedy by increasing cost
+  // Measurement update of matched tracks; life cycle of the others.
+  void UpdateTracks(double t_s, std::span<const Object> objects, const SeesWorldPoint& sees);
+  // kept_, new_index_: a tentative track that can no longer reach M hits in its first N
+  // frames is dropped, as is a coasting track past its coast time or seen-but-missed too often.
+  void DeleteTracks(double t_s);
+  // object_track_ids_, and a new track in kept_ for each object no kept track matched.
+  void BirthTracks(double t_s, std::span<const Object> objects);
 
   // A gated pair of track k and object i, by cost.
   struct Pair {
