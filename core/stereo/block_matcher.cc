@@ -81,6 +81,31 @@ void FillRow(float* row, int x0, int x1, int max_gap, float max_step) {
   }
 }
 
+// One instruction set's row kernels (matcher_kernels.h).
+struct RowKernels {
+  void (*add_row)(const RowJob& job, int yy) = internal::AddCostRowScalar;
+  void (*winners)(const RowJob& job) = internal::WinnersScalar;
+  void (*finish)(const RowJob& job) = internal::FinishRowScalar;
+};
+
+RowKernels KernelsOf(SimdPath path) {
+  RowKernels k;
+#if defined(__x86_64__)
+  if (path == SimdPath::kAvx512) {
+    k.add_row = internal::AddCostRowAvx512;
+    k.winners = internal::WinnersAvx512;
+    k.finish = internal::FinishRowAvx512;
+  } else if (path == SimdPath::kAvx2) {
+    k.add_row = internal::AddCostRowAvx2;
+    k.winners = internal::WinnersAvx2;
+    k.finish = internal::FinishRowAvx2;
+  }
+#else
+  (void)path;
+#endif
+  return k;
+}
+
 }  // namespace
 
 CensusMatcher::CensusMatcher(const MatcherParams& params) : params_(params) {
@@ -150,11 +175,25 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
   const Stopwatch t1;
   const int W = left.cols;
   const int H = left.rows;
-  const int n_h = p.aggregation_window;
-  const int r = n_h / 2;
-  const int m = p.census_window / 2 + r;
+  SizeBuffers(W);
+  RowJob job = MakeRowJob(W, debug_costs != nullptr);
+  if (disparity != nullptr) {
+    disparity->create(H, W);
+    // Row by row: cv::Mat::setTo allocates a scratch buffer on every call.
+    for (int y = 0; y < H; ++y) std::fill_n(disparity->ptr<float>(y), W, kInvalidDisparity);
+  }
+  if (debug_costs != nullptr) {
+    debug_costs->create(D, W, CV_16U);
+    debug_costs->setTo(kInfeasibleCost);
+  }
+  MatchRows(left, job, disparity, debug_row, debug_costs);
+  times_.match_ms = t1.ms();
+}
+
+void CensusMatcher::SizeBuffers(int W) {
+  const int D = params_.num_disparities;
   const size_t wd = static_cast<size_t>(W) * D;
-  cost_ring_.resize(n_h * wd);                           // no zeroing: see RowJob::first_row
+  cost_ring_.resize(params_.aggregation_window * wd);   // no zeroing: see RowJob::first_row
   const size_t stride = static_cast<size_t>(W) + 2 * D;  // >= ScratchStride
   if (path_ == SimdPath::kScalar) {
     packed_.resize(4 * stride);
@@ -177,24 +216,33 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
   unique_ok_.resize(W);
   mean_ok_.resize(W);
   right_d_.assign(W, -1);
+}
 
+RowJob CensusMatcher::MakeRowJob(int W, bool debug) {
+  const MatcherParams& p = params_;
+  const int n_h = p.aggregation_window;
+  const int r = n_h / 2;
+  const int m = p.census_window / 2 + r;
   RowJob job;
   job.left = &census_left_;
   job.right = &census_right_;
-  job.num_disparities = D;
+  job.num_disparities = p.num_disparities;
   job.radius = r;
   job.margin = m;
-  job.x_out = m + D - 1;
+  job.x_out = m + p.num_disparities - 1;
   job.x_win = p.border_reduced_range ? m : job.x_out;
   // Right winners need left columns from m on; otherwise only from the first
   // column with the whole disparity range.
-  job.lr = p.lr_check || debug_costs != nullptr || p.border_reduced_range;
+  job.lr = p.lr_check || debug || p.border_reduced_range;
   job.x_begin = job.lr ? m : job.x_out;
   job.x_end = W - 1 - m;
   job.unique = p.uniqueness_check;
   job.unique_factor = 1.0 + p.uniqueness_ratio;
   job.texture = p.texture_check;
   job.texture_prefix = texture_prefix_.data();
+  // An integer sum s satisfies s >= t exactly when s >= ceil(t).
+  job.texture_min_sum =
+      static_cast<int32_t>(std::min(std::ceil(p.texture_min_grad * n_h * n_h), 2e9));
   job.lr_check = p.lr_check;
   job.lr_max_diff = p.lr_max_diff_px;
   job.fit = p.subpixel;
@@ -217,49 +265,31 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
   job.mean_cost = p.mean_cost_check;
   job.mean_cost_ratio = p.mean_cost_ratio;
   job.mean_ok = mean_ok_.data();
-  auto add_row = internal::AddCostRowScalar;
-  auto winners = internal::WinnersScalar;
-  auto finish = internal::FinishRowScalar;
-#if defined(__x86_64__)
-  if (path_ == SimdPath::kAvx512) {
-    add_row = internal::AddCostRowAvx512;
-    winners = internal::WinnersAvx512;
-    finish = internal::FinishRowAvx512;
-  } else if (path_ == SimdPath::kAvx2) {
-    add_row = internal::AddCostRowAvx2;
-    winners = internal::WinnersAvx2;
-    finish = internal::FinishRowAvx2;
-  }
-#endif
+  return job;
+}
 
-  if (disparity != nullptr) {
-    disparity->create(H, W);
-    // Row by row: cv::Mat::setTo allocates a scratch buffer on every call.
-    for (int y = 0; y < H; ++y) std::fill_n(disparity->ptr<float>(y), W, kInvalidDisparity);
-  }
-  if (debug_costs != nullptr) {
-    debug_costs->create(D, W, CV_16U);
-    debug_costs->setTo(kInfeasibleCost);
-  }
-  // Texture: |I(x+1) - I(x-1)| summed over rows y - r .. y + r, per column.
-  auto add_texture_row = [&](int yy, int sign) {
-    const uint8_t* row = left.ptr<uint8_t>(yy);
-    for (int x = 1; x + 1 < W; ++x) texture_cols_[x] += sign * std::abs(row[x + 1] - row[x - 1]);
-  };
-  // An integer sum s satisfies s >= t exactly when s >= ceil(t).
-  job.texture_min_sum =
-      static_cast<int32_t>(std::min(std::ceil(p.texture_min_grad * n_h * n_h), 2e9));
+void CensusMatcher::AddTextureRow(const cv::Mat& left, int yy, int sign) {
+  const uint8_t* row = left.ptr<uint8_t>(yy);
+  for (int x = 1; x + 1 < left.cols; ++x) texture_cols_[x] += sign * std::abs(row[x + 1] - row[x - 1]);
+}
 
-  const int y_first = m;
-  const int y_last = H - 1 - m;
+void CensusMatcher::MatchRows(const cv::Mat& left, RowJob& job, cv::Mat1f* disparity, int debug_row,
+                              cv::Mat* debug_costs) {
+  const MatcherParams& p = params_;
+  const RowKernels k = KernelsOf(path_);
+  const int D = p.num_disparities;
+  const int W = left.cols;
+  const int r = job.radius;
+  const int y_first = job.margin;
+  const int y_last = left.rows - 1 - job.margin;
   job.first_row = y_first - r;
   for (int yy = y_first - r; yy < y_first + r; ++yy) {
-    add_row(job, yy);
-    if (p.texture_check) add_texture_row(yy, +1);
+    k.add_row(job, yy);
+    if (p.texture_check) AddTextureRow(left, yy, +1);
   }
   for (int y = y_first; y <= y_last; ++y) {
-    add_row(job, y + r);
-    winners(job);
+    k.add_row(job, y + r);
+    k.winners(job);
     if (debug_costs != nullptr && y == debug_row) {
       for (int x = job.x_begin; x <= job.x_end; ++x)
         for (int d = 0; d < D; ++d)
@@ -267,8 +297,8 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
       break;  // the rows below are not wanted
     }
     if (p.texture_check) {
-      add_texture_row(y + r, +1);
-      if (y > y_first) add_texture_row(y - r - 1, -1);
+      AddTextureRow(left, y + r, +1);
+      if (y > y_first) AddTextureRow(left, y - r - 1, -1);
     }
     if (disparity == nullptr) continue;
     if (p.texture_check) {
@@ -277,11 +307,10 @@ void CensusMatcher::Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* di
     }
     if (p.uniqueness_check && p.uniqueness_basin) BasinUniqueness(job);
     job.out = disparity->ptr<float>(y);
-    finish(job);
+    k.finish(job);
     if (p.fill_max_gap_px > 0)
       FillRow(job.out, job.x_win, job.x_end, p.fill_max_gap_px, static_cast<float>(p.fill_max_step_px));
   }
-  times_.match_ms = t1.ms();
 }
 
 }  // namespace saa::stereo

@@ -26,6 +26,9 @@
 #include "core/stereo/simd.h"
 
 namespace saa::stereo {
+namespace internal {
+struct RowJob;  // matcher_kernels.h
+}  // namespace internal
 
 // How the integer winner is refined to sub-pixel from C(d-1), C(d), C(d+1).
 enum class SubpixelFit {
@@ -116,6 +119,16 @@ class CensusMatcher : public StereoMatcher {
  private:
   void Run(const cv::Mat& left, const cv::Mat& right, cv::Mat1f* disparity, int debug_row,
            cv::Mat* debug_costs);
+  // Run's stages after the census codes.
+  void SizeBuffers(int width);  // the buffers below for rows of width pixels
+  // The row kernels' job over them (debug: the right winners' columns for AggregatedCostsOfRow).
+  internal::RowJob MakeRowJob(int width, bool debug);
+  // The streaming pass over the rows: costs, winners and each row's post-processing into
+  // disparity, or debug_row's aggregated costs into debug_costs.
+  void MatchRows(const cv::Mat& left, internal::RowJob& job, cv::Mat1f* disparity, int debug_row,
+                 cv::Mat* debug_costs);
+  // Texture: |I(x+1) - I(x-1)| of image row yy, added (sign +1) to or taken (-1) from texture_cols_.
+  void AddTextureRow(const cv::Mat& left, int yy, int sign);
 
   MatcherParams params_;
   SimdPath path_ = SimdPath::kScalar;  // kernels in use, never kAuto

@@ -110,94 +110,76 @@ SAA_AVX2 inline uint16_t MinLane(const __m256i* v) {
   return static_cast<uint16_t>(_mm_cvtsi128_si32(_mm_minpos_epu16(m128)) & 0xFFFF);
 }
 
-// WinnersScalar with the aggregated costs of column x in 4K registers, and the
-// right winners as a vector of running minima shifted by one lane per column.
+// Helpers of WinnersAvx2K, always inlined: they run in its column loop on its
+// registers, not behind a call.
+#define SAA_AVX2_INLINE SAA_AVX2 inline __attribute__((always_inline))
+
+// Left winner of column x from its masked costs Am (lowest d among equal minima), and
+// the mean-cost test.
 template <int K>
-SAA_AVX2 void WinnersAvx2K(const RowJob& job_ref) {
-  const RowJob job = job_ref;  // a copy the stores cannot alias (see AddCostRowAvx2K)
+SAA_AVX2_INLINE void LeftWinnerAvx2(const RowJob& job, int x, const __m256i* Am) {
   constexpr int D = 64 * K;
-  constexpr int N = 4 * K;  // registers of 16 x uint16
-  const int r = job.radius;
-  const int m = job.margin;
-  const uint16_t* cs = job.col_sums;
+  constexpr int N = 4 * K;
+  const uint16_t best = MinLane<N>(Am);
+  const __m256i bvec = _mm256_set1_epi16(static_cast<short>(best));
+  // Highest lane equal to the minimum = lowest d; two mask bits per lane,
+  // 32 lanes per mask. No data-dependent branch: the highest non-empty mask
+  // is picked by conditional moves.
+  int jbest = 0;
+  for (int g = 0; g < N; g += 2) {
+    const uint64_t eq =
+        static_cast<uint64_t>(
+            static_cast<uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi16(Am[g + 1], bvec))))
+            << 32 |
+        static_cast<uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi16(Am[g], bvec)));
+    const int top = 16 * g + (63 - static_cast<int>(_lzcnt_u64(eq))) / 2;
+    jbest = eq != 0 ? top : jbest;
+  }
+  job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
+  job.best_cost[x] = best;
+  if (job.mean_cost) {
+    // Costs (kInfeasibleCost included) are below 0x8000, so vpmaddwd's signed pair
+    // sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
+    const __m256i ones = _mm256_set1_epi16(1);
+    __m256i sum = _mm256_madd_epi16(Am[0], ones);
+    for (int g = 1; g < N; ++g) sum = _mm256_add_epi32(sum, _mm256_madd_epi16(Am[g], ones));
+    __m128i s4 = _mm_add_epi32(_mm256_castsi256_si128(sum), _mm256_extracti128_si256(sum, 1));
+    s4 = _mm_add_epi32(s4, _mm_unpackhi_epi64(s4, s4));
+    s4 = _mm_add_epi32(s4, _mm_shuffle_epi32(s4, 1));
+    job.mean_ok[x] = MeanCostOfColumn(job, x, best, static_cast<uint32_t>(_mm_cvtsi128_si32(s4)));
+  }
+}
+
+// Right winners: the running minima M (and their disparities I) of the diagonal
+// candidates, shifted by one lane and met with column x's costs Am.
+template <int K>
+SAA_AVX2_INLINE void RightWinnersAvx2(const RowJob& job, int x, const __m256i* Am, const __m256i* dvec,
+                                      __m256i* M, __m256i* I) {
+  constexpr int D = 64 * K;
+  constexpr int N = 4 * K;
   const __m256i inf = _mm256_set1_epi16(static_cast<short>(kInfeasibleCost));
   const __m256i none = _mm256_set1_epi16(-1);
-  const __m256i lane = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const __m256i ones = _mm256_set1_epi16(1);
-  __m256i jvec[N], dvec[N], A[N], M[N], I[N];
+  // M_x[j] = min(M_{x-1}[j + 1], A_x[j]); ties keep the older, lower d.
+  __m256i Ms[N], Is[N];
   for (int g = 0; g < N; ++g) {
-    jvec[g] = _mm256_add_epi16(lane, _mm256_set1_epi16(static_cast<short>(16 * g)));
-    dvec[g] = _mm256_sub_epi16(_mm256_set1_epi16(D - 1), jvec[g]);
-    A[g] = _mm256_setzero_si256();
-    M[g] = inf;
-    I[g] = none;
+    Ms[g] = ShiftInLane(M[g], g + 1 < N ? M[g + 1] : inf);
+    Is[g] = ShiftInLane(I[g], g + 1 < N ? I[g + 1] : none);
   }
-  for (int c = job.x_begin - r; c <= job.x_begin + r; ++c)
-    for (int g = 0; g < N; ++g)
-      A[g] = _mm256_add_epi16(A[g], Load(cs + static_cast<size_t>(c) * D + 16 * g));
-  for (int x = job.x_begin; x <= job.x_end; ++x) {
-    if (x > job.x_begin) {
-      const uint16_t* add = cs + static_cast<size_t>(x + r) * D;
-      const uint16_t* sub = cs + static_cast<size_t>(x - r - 1) * D;
-      for (int g = 0; g < N; ++g)
-        A[g] = _mm256_add_epi16(A[g], _mm256_sub_epi16(Load(add + 16 * g), Load(sub + 16 * g)));
-    }
-    __m256i Am[N];  // A with infeasible lanes (d > x - m) set to kInfeasibleCost
-    if (x - m < D - 1) {
-      const __m256i lim = _mm256_set1_epi16(static_cast<short>(x - m));
-      for (int g = 0; g < N; ++g)
-        Am[g] = _mm256_blendv_epi8(A[g], inf, _mm256_cmpgt_epi16(dvec[g], lim));
-    } else {
-      for (int g = 0; g < N; ++g) Am[g] = A[g];
-    }
-    for (int g = 0; g < N; ++g) Store(job.row_costs + static_cast<size_t>(x) * D + 16 * g, Am[g]);
-    if (x >= job.x_win) {
-      const uint16_t best = MinLane<N>(Am);
-      const __m256i bvec = _mm256_set1_epi16(static_cast<short>(best));
-      // Highest lane equal to the minimum = lowest d; two mask bits per lane,
-      // 32 lanes per mask. No data-dependent branch: the highest non-empty mask
-      // is picked by conditional moves.
-      int jbest = 0;
-      for (int g = 0; g < N; g += 2) {
-        const uint64_t eq =
-            static_cast<uint64_t>(
-                static_cast<uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi16(Am[g + 1], bvec))))
-                << 32 |
-            static_cast<uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi16(Am[g], bvec)));
-        const int top = 16 * g + (63 - static_cast<int>(_lzcnt_u64(eq))) / 2;
-        jbest = eq != 0 ? top : jbest;
-      }
-      job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
-      job.best_cost[x] = best;
-      if (job.mean_cost) {
-        // Costs (kInfeasibleCost included) are below 0x8000, so vpmaddwd's signed pair
-        // sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
-        __m256i sum = _mm256_madd_epi16(Am[0], ones);
-        for (int g = 1; g < N; ++g) sum = _mm256_add_epi32(sum, _mm256_madd_epi16(Am[g], ones));
-        __m128i s4 = _mm_add_epi32(_mm256_castsi256_si128(sum), _mm256_extracti128_si256(sum, 1));
-        s4 = _mm_add_epi32(s4, _mm_unpackhi_epi64(s4, s4));
-        s4 = _mm_add_epi32(s4, _mm_shuffle_epi32(s4, 1));
-        job.mean_ok[x] = MeanCostOfColumn(job, x, best, static_cast<uint32_t>(_mm_cvtsi128_si32(s4)));
-      }
-    }
-    if (job.lr) {
-      // M_x[j] = min(M_{x-1}[j + 1], A_x[j]); ties keep the older, lower d.
-      __m256i Ms[N], Is[N];
-      for (int g = 0; g < N; ++g) {
-        Ms[g] = ShiftInLane(M[g], g + 1 < N ? M[g + 1] : inf);
-        Is[g] = ShiftInLane(I[g], g + 1 < N ? I[g + 1] : none);
-      }
-      for (int g = 0; g < N; ++g) {
-        M[g] = _mm256_min_epu16(Ms[g], Am[g]);
-        I[g] = _mm256_blendv_epi8(dvec[g], Is[g], _mm256_cmpeq_epi16(M[g], Ms[g]));
-      }
-      // Lane 0 (d = D - 1) of right pixel x - D + 1 has seen all its candidates.
-      const int xr = x - D + 1;
-      if (xr >= m) job.right_d[xr] = static_cast<int16_t>(_mm256_cvtsi256_si32(I[0]) & 0xFFFF);
-    }
+  for (int g = 0; g < N; ++g) {
+    M[g] = _mm256_min_epu16(Ms[g], Am[g]);
+    I[g] = _mm256_blendv_epi8(dvec[g], Is[g], _mm256_cmpeq_epi16(M[g], Ms[g]));
   }
-  // Second pass, from the stored costs: neighbours of the winner and the
-  // second-best cost (columns independent, so their reductions overlap).
+  // Lane 0 (d = D - 1) of right pixel x - D + 1 has seen all its candidates.
+  const int xr = x - D + 1;
+  if (xr >= job.margin) job.right_d[xr] = static_cast<int16_t>(_mm256_cvtsi256_si32(I[0]) & 0xFFFF);
+}
+
+// Second pass, from the stored costs: neighbours of the winner and the
+// second-best cost (columns independent, so their reductions overlap).
+template <int K>
+SAA_AVX2_INLINE void NeighboursAvx2(const RowJob& job) {
+  constexpr int D = 64 * K;
+  constexpr int N = 4 * K;
   for (int x = job.x_win; x <= job.x_end; ++x) {
     const uint16_t* a = job.row_costs + static_cast<size_t>(x) * D;
     const int jbest = D - 1 - job.best_d[x];
@@ -225,14 +207,64 @@ SAA_AVX2 void WinnersAvx2K(const RowJob& job_ref) {
       job.unique_ok[x] = under == inside;
     }
   }
-  if (job.lr) {
-    alignas(32) int16_t idx[D];
-    for (int g = 0; g < N; ++g) _mm256_store_si256(reinterpret_cast<__m256i*>(idx + 16 * g), I[g]);
-    for (int j = 1; j < D; ++j) {
-      const int xr = job.x_end - D + 1 + j;
-      if (xr >= m) job.right_d[xr] = idx[j];
-    }
+}
+
+// The right pixels whose candidates ended with the row: lanes 1 .. D - 1 of I.
+template <int K>
+SAA_AVX2_INLINE void LastRightWinnersAvx2(const RowJob& job, const __m256i* I) {
+  constexpr int D = 64 * K;
+  alignas(32) int16_t idx[D];
+  for (int g = 0; g < 4 * K; ++g) _mm256_store_si256(reinterpret_cast<__m256i*>(idx + 16 * g), I[g]);
+  for (int j = 1; j < D; ++j) {
+    const int xr = job.x_end - D + 1 + j;
+    if (xr >= job.margin) job.right_d[xr] = idx[j];
   }
+}
+
+// WinnersScalar with the aggregated costs of column x in 4K registers, and the
+// right winners as a vector of running minima shifted by one lane per column.
+template <int K>
+SAA_AVX2 void WinnersAvx2K(const RowJob& job_ref) {
+  const RowJob job = job_ref;  // a copy the stores cannot alias (see AddCostRowAvx2K)
+  constexpr int D = 64 * K;
+  constexpr int N = 4 * K;  // registers of 16 x uint16
+  const int r = job.radius;
+  const int m = job.margin;
+  const uint16_t* cs = job.col_sums;
+  const __m256i inf = _mm256_set1_epi16(static_cast<short>(kInfeasibleCost));
+  const __m256i lane = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  __m256i dvec[N], A[N], M[N], I[N];
+  for (int g = 0; g < N; ++g) {
+    dvec[g] = _mm256_sub_epi16(_mm256_set1_epi16(D - 1),
+                               _mm256_add_epi16(lane, _mm256_set1_epi16(static_cast<short>(16 * g))));
+    A[g] = _mm256_setzero_si256();
+    M[g] = inf;
+    I[g] = _mm256_set1_epi16(-1);
+  }
+  for (int c = job.x_begin - r; c <= job.x_begin + r; ++c)
+    for (int g = 0; g < N; ++g)
+      A[g] = _mm256_add_epi16(A[g], Load(cs + static_cast<size_t>(c) * D + 16 * g));
+  for (int x = job.x_begin; x <= job.x_end; ++x) {
+    if (x > job.x_begin) {
+      const uint16_t* add = cs + static_cast<size_t>(x + r) * D;
+      const uint16_t* sub = cs + static_cast<size_t>(x - r - 1) * D;
+      for (int g = 0; g < N; ++g)
+        A[g] = _mm256_add_epi16(A[g], _mm256_sub_epi16(Load(add + 16 * g), Load(sub + 16 * g)));
+    }
+    __m256i Am[N];  // A with infeasible lanes (d > x - m) set to kInfeasibleCost
+    if (x - m < D - 1) {
+      const __m256i lim = _mm256_set1_epi16(static_cast<short>(x - m));
+      for (int g = 0; g < N; ++g)
+        Am[g] = _mm256_blendv_epi8(A[g], inf, _mm256_cmpgt_epi16(dvec[g], lim));
+    } else {
+      for (int g = 0; g < N; ++g) Am[g] = A[g];
+    }
+    for (int g = 0; g < N; ++g) Store(job.row_costs + static_cast<size_t>(x) * D + 16 * g, Am[g]);
+    if (x >= job.x_win) LeftWinnerAvx2<K>(job, x, Am);
+    if (job.lr) RightWinnersAvx2<K>(job, x, Am, dvec, M, I);
+  }
+  NeighboursAvx2<K>(job);
+  if (job.lr) LastRightWinnersAvx2<K>(job, I);
 }
 
 // Census windows 3, 5, 7, 9 have codes of 1, 2, 3, 5 words.

@@ -123,6 +123,109 @@ SAA_AVX512 inline uint16_t LaneOf(const __m512i* v, int j) {
   return static_cast<uint16_t>(_mm512_cvtsi512_si32(lane) & 0xFFFF);
 }
 
+// Helpers of WinnersAvx512K, always inlined: they run in its column loop on its
+// registers, not behind a call.
+#define SAA_AVX512_INLINE SAA_AVX512 inline __attribute__((always_inline))
+
+// Left winner of column x from its masked costs Am (lowest d among equal minima), and
+// the mean-cost test.
+template <int K>
+SAA_AVX512_INLINE void LeftWinnerAvx512(const RowJob& job, int x, const __m512i* Am, __m512i ones) {
+  constexpr int D = 64 * K;
+  constexpr int N = 2 * K;
+  const uint16_t best = MinLane<N>(Am);
+  const __m512i bvec = _mm512_set1_epi16(static_cast<short>(best));
+  // Highest lane equal to the minimum = lowest d; 64 lanes per step, so for
+  // D = 64 there is no data-dependent branch.
+  int jbest = 0;
+  for (int g = N - 2; g >= 0; g -= 2) {
+    const uint64_t eq = static_cast<uint64_t>(_mm512_cmpeq_epi16_mask(Am[g + 1], bvec)) << 32 |
+                        _mm512_cmpeq_epi16_mask(Am[g], bvec);
+    if (eq != 0) {
+      jbest = 32 * g + 63 - __builtin_clzll(eq);
+      break;
+    }
+  }
+  job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
+  job.best_cost[x] = best;
+  if (job.mean_cost) {
+    // Costs (kInfeasibleCost included) are below 0x8000, so vpmaddwd's signed pair
+    // sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
+    __m512i sum = _mm512_madd_epi16(Am[0], ones);
+    for (int g = 1; g < N; ++g) sum = _mm512_add_epi32(sum, _mm512_madd_epi16(Am[g], ones));
+    job.mean_ok[x] = MeanCostOfColumn(job, x, best, SumLanes32(sum));
+  }
+}
+
+// Right winners: the running minima M (and their disparities I) of the diagonal
+// candidates, moved one lane on (lane i <- next[i]) and met with column x's costs Am;
+// inf and none fill the last lane.
+template <int K>
+SAA_AVX512_INLINE void RightWinnersAvx512(const RowJob& job, int x, const __m512i* Am, const __m512i* dvec,
+                                          __m512i next, __m512i inf, __m512i none, __m512i* M, __m512i* I) {
+  constexpr int D = 64 * K;
+  constexpr int N = 2 * K;
+  // M_x[j] = min(M_{x-1}[j + 1], A_x[j]); ties keep the older, lower d.
+  __m512i Ms[N], Is[N];
+  for (int g = 0; g < N; ++g) {
+    Ms[g] = _mm512_permutex2var_epi16(M[g], next, g + 1 < N ? M[g + 1] : inf);
+    Is[g] = _mm512_permutex2var_epi16(I[g], next, g + 1 < N ? I[g + 1] : none);
+  }
+  for (int g = 0; g < N; ++g) {
+    M[g] = _mm512_min_epu16(Ms[g], Am[g]);
+    const __mmask32 keep = _mm512_cmpeq_epi16_mask(M[g], Ms[g]);
+    I[g] = _mm512_mask_mov_epi16(dvec[g], keep, Is[g]);
+  }
+  // Lane 0 (d = D - 1) of right pixel x - D + 1 has seen all its candidates.
+  const int xr = x - D + 1;
+  if (xr >= job.margin) job.right_d[xr] = static_cast<int16_t>(_mm512_cvtsi512_si32(I[0]) & 0xFFFF);
+}
+
+// Second pass, from the stored costs: neighbours of the winner and the
+// second-best cost. Apart from the running sum of the first, columns are independent
+// here, so the out-of-order core overlaps their long reduction chains.
+template <int K>
+SAA_AVX512_INLINE void NeighboursAvx512(const RowJob& job, const __m512i* jvec, __m512i two) {
+  constexpr int D = 64 * K;
+  constexpr int N = 2 * K;
+  for (int x = job.x_win; x <= job.x_end; ++x) {
+    __m512i Am[N];
+    for (int g = 0; g < N; ++g)
+      Am[g] = _mm512_loadu_si512(job.row_costs + static_cast<size_t>(x) * D + 32 * g);
+    const int jbest = D - 1 - job.best_d[x];
+    job.cost_minus[x] = jbest + 1 < D ? LaneOf<N>(Am, jbest + 1) : kInfeasibleCost;
+    job.cost_plus[x] = jbest >= 1 ? LaneOf<N>(Am, jbest - 1) : kInfeasibleCost;
+    if (job.unique) {
+      // For an integer cost, second > f * best <=> no lane outside jbest-1 ..
+      // jbest+1 costs <= floor(f * best): a compare, no second reduction. The
+      // cap keeps infeasible lanes (border columns) out.
+      const double limit = std::floor(job.unique_factor * job.best_cost[x]);
+      const __m512i thr =
+          _mm512_set1_epi16(static_cast<short>(std::min(limit, kInfeasibleCost - 1.0)));
+      // Lanes jbest-1 .. jbest+1 excluded: (j - (jbest - 1)) <= 2 unsigned.
+      const __m512i base = _mm512_set1_epi16(static_cast<short>(jbest - 1));
+      bool rival = false;
+      for (int g = 0; g < N; ++g)
+        rival |=
+            _mm512_mask_cmple_epu16_mask(
+                _mm512_cmpgt_epu16_mask(_mm512_sub_epi16(jvec[g], base), two), Am[g], thr) != 0;
+      job.unique_ok[x] = !rival;
+    }
+  }
+}
+
+// The right pixels whose candidates ended with the row: lanes 1 .. D - 1 of I.
+template <int K>
+SAA_AVX512_INLINE void LastRightWinnersAvx512(const RowJob& job, const __m512i* I) {
+  constexpr int D = 64 * K;
+  alignas(64) int16_t idx[D];
+  for (int g = 0; g < 2 * K; ++g) _mm512_store_si512(idx + 32 * g, I[g]);
+  for (int j = 1; j < D; ++j) {
+    const int xr = job.x_end - D + 1 + j;
+    if (xr >= job.margin) job.right_d[xr] = idx[j];
+  }
+}
+
 // AVX-512 WinnersScalar: the aggregated costs of column x live in 2K registers.
 template <int K>
 SAA_AVX512 void WinnersAvx512K(const RowJob& job_ref) {
@@ -171,82 +274,11 @@ SAA_AVX512 void WinnersAvx512K(const RowJob& job_ref) {
     }
     for (int g = 0; g < N; ++g)
       _mm512_storeu_si512(job.row_costs + static_cast<size_t>(x) * D + 32 * g, Am[g]);
-    if (x >= job.x_win) {
-      const uint16_t best = MinLane<N>(Am);
-      const __m512i bvec = _mm512_set1_epi16(static_cast<short>(best));
-      // Highest lane equal to the minimum = lowest d; 64 lanes per step, so for
-      // D = 64 there is no data-dependent branch.
-      int jbest = 0;
-      for (int g = N - 2; g >= 0; g -= 2) {
-        const uint64_t eq = static_cast<uint64_t>(_mm512_cmpeq_epi16_mask(Am[g + 1], bvec)) << 32 |
-                            _mm512_cmpeq_epi16_mask(Am[g], bvec);
-        if (eq != 0) {
-          jbest = 32 * g + 63 - __builtin_clzll(eq);
-          break;
-        }
-      }
-      job.best_d[x] = static_cast<int16_t>(D - 1 - jbest);
-      job.best_cost[x] = best;
-      if (job.mean_cost) {
-        // Costs (kInfeasibleCost included) are below 0x8000, so vpmaddwd's signed pair
-        // sums are exact; 32-bit lanes hold the curve's sum (< D x 0x8000).
-        __m512i sum = _mm512_madd_epi16(Am[0], ones);
-        for (int g = 1; g < N; ++g) sum = _mm512_add_epi32(sum, _mm512_madd_epi16(Am[g], ones));
-        job.mean_ok[x] = MeanCostOfColumn(job, x, best, SumLanes32(sum));
-      }
-    }
-    if (job.lr) {
-      // M_x[j] = min(M_{x-1}[j + 1], A_x[j]); ties keep the older, lower d.
-      __m512i Ms[N], Is[N];
-      for (int g = 0; g < N; ++g) {
-        Ms[g] = _mm512_permutex2var_epi16(M[g], next, g + 1 < N ? M[g + 1] : inf);
-        Is[g] = _mm512_permutex2var_epi16(I[g], next, g + 1 < N ? I[g + 1] : none);
-      }
-      for (int g = 0; g < N; ++g) {
-        M[g] = _mm512_min_epu16(Ms[g], Am[g]);
-        const __mmask32 keep = _mm512_cmpeq_epi16_mask(M[g], Ms[g]);
-        I[g] = _mm512_mask_mov_epi16(dvec[g], keep, Is[g]);
-      }
-      // Lane 0 (d = D - 1) of right pixel x - D + 1 has seen all its candidates.
-      const int xr = x - D + 1;
-      if (xr >= m) job.right_d[xr] = static_cast<int16_t>(_mm512_cvtsi512_si32(I[0]) & 0xFFFF);
-    }
+    if (x >= job.x_win) LeftWinnerAvx512<K>(job, x, Am, ones);
+    if (job.lr) RightWinnersAvx512<K>(job, x, Am, dvec, next, inf, none, M, I);
   }
-  // Second pass, from the stored costs: neighbours of the winner and the
-  // second-best cost. Apart from the running sum above, columns are independent
-  // here, so the out-of-order core overlaps their long reduction chains.
-  for (int x = job.x_win; x <= job.x_end; ++x) {
-    __m512i Am[N];
-    for (int g = 0; g < N; ++g)
-      Am[g] = _mm512_loadu_si512(job.row_costs + static_cast<size_t>(x) * D + 32 * g);
-    const int jbest = D - 1 - job.best_d[x];
-    job.cost_minus[x] = jbest + 1 < D ? LaneOf<N>(Am, jbest + 1) : kInfeasibleCost;
-    job.cost_plus[x] = jbest >= 1 ? LaneOf<N>(Am, jbest - 1) : kInfeasibleCost;
-    if (job.unique) {
-      // For an integer cost, second > f * best <=> no lane outside jbest-1 ..
-      // jbest+1 costs <= floor(f * best): a compare, no second reduction. The
-      // cap keeps infeasible lanes (border columns) out.
-      const double limit = std::floor(job.unique_factor * job.best_cost[x]);
-      const __m512i thr =
-          _mm512_set1_epi16(static_cast<short>(std::min(limit, kInfeasibleCost - 1.0)));
-      // Lanes jbest-1 .. jbest+1 excluded: (j - (jbest - 1)) <= 2 unsigned.
-      const __m512i base = _mm512_set1_epi16(static_cast<short>(jbest - 1));
-      bool rival = false;
-      for (int g = 0; g < N; ++g)
-        rival |=
-            _mm512_mask_cmple_epu16_mask(
-                _mm512_cmpgt_epu16_mask(_mm512_sub_epi16(jvec[g], base), two), Am[g], thr) != 0;
-      job.unique_ok[x] = !rival;
-    }
-  }
-  if (job.lr) {
-    alignas(64) int16_t idx[D];
-    for (int g = 0; g < N; ++g) _mm512_store_si512(idx + 32 * g, I[g]);
-    for (int j = 1; j < D; ++j) {
-      const int xr = job.x_end - D + 1 + j;
-      if (xr >= m) job.right_d[xr] = idx[j];
-    }
-  }
+  NeighboursAvx512<K>(job, jvec, two);
+  if (job.lr) LastRightWinnersAvx512<K>(job, I);
 }
 
 }  // namespace
