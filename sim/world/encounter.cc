@@ -250,6 +250,92 @@ std::string Describe(const Values& v) {
   return s;
 }
 
+// Scales body's descendants' offsets and its subtree's geoms by scale.
+void ScaleSubtree(mjModel* m, int body, double scale) {
+  for (int b = 0; b < m->nbody; ++b) {  // descendants' offsets
+    int a = m->body_parentid[b];
+    while (a > 0 && a != body) a = m->body_parentid[a];
+    if (b != body && a == body) {
+      for (int i = 0; i < 3; ++i) m->body_pos[3 * b + i] *= scale;
+    }
+  }
+  for (int g = 0; g < m->ngeom; ++g) {
+    int a = m->geom_bodyid[g];
+    while (a > 0 && a != body) a = m->body_parentid[a];
+    if (a != body) continue;
+    for (int i = 0; i < 3; ++i) {
+      m->geom_size[3 * g + i] *= scale;
+      m->geom_pos[3 * g + i] *= scale;
+    }
+    m->geom_rbound[g] *= scale;
+    m->geom_sameframe[g] = 0;  // its offset is no longer the body's or the inertial frame's
+  }
+}
+
+// The values of sc's encounter drawn with the run's seed.
+Values DrawnValues(const Scenario& sc) {
+  const EncounterSpec& spec = sc.encounter;
+  std::vector<std::string> draws;
+  std::mt19937_64 rng(sc.seed * 0x9E3779B97F4A7C15ULL + 0x5AA);  // as a batch's generator for this seed
+  DrawEncounter(spec, &rng, &draws);
+  Values v = FixedValues(spec);
+  for (const auto& d : draws) {  // "encounter.KEY=VALUE"
+    const std::string kv = d.substr(std::string("encounter.").size());
+    const std::string k = kv.substr(0, kv.find('=')), val = kv.substr(kv.find('=') + 1);
+    double x = 0;
+    if (k == "object") {
+      v.object = val;
+    } else if (ParseNumber(val, &x)) {
+      v.num[k] = x;
+    }
+  }
+  return v;
+}
+
+// The throw for v: its launch event added to sc's, and the launch and the closest
+// approach recorded in rec.
+void ApplyThrow(const mjModel* m, const Values& v, Scenario* sc, nlohmann::json& rec) {
+  const ThrowSolution s = SolveThrow(*sc, m, v);
+  Event e;
+  e.kind = Event::Kind::kLaunch;
+  e.t = s.t_launch;
+  e.body = v.object;
+  e.p_W = s.p_launch_W;
+  e.v_W = s.v_obj_W;
+  e.lift_s = s.lift_s;
+  sc->events.push_back(e);
+  rec["launch"] = {{"t_s", s.t_launch},
+                   {"position", Vec(s.p_launch_W)},
+                   {"velocity", Vec(s.v_obj_W)},
+                   {"lift_s", s.lift_s},
+                   {"event", sc->events.size() - 1}};
+  rec["cpa"] = {{"t_s", s.t_cpa},
+                {"drone_position", Vec(s.p_drone_cpa_W)},
+                {"drone_velocity", Vec(s.v_drone_cpa_W)},
+                {"drone_yaw_deg", s.yaw_cpa / kDeg},
+                {"object_position", Vec(s.p_obj_cpa_W)},
+                {"relative_velocity", Vec(s.v_rel_W)}};
+}
+
+// Moves and turns the placed body in the model (its free joint's qpos0, else its
+// body pose), and scales it with its subtree.
+void Place(mjModel* m, const PlaceSolution& s) {
+  const Eigen::Quaterniond q_yaw(Eigen::AngleAxisd(s.yaw, Eigen::Vector3d::UnitZ()));
+  auto turn = [&q_yaw](mjtNum* q) {  // q <- q_yaw * q, MuJoCo's (w, x, y, z)
+    const Eigen::Quaterniond r = q_yaw * Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+    q[0] = r.w(), q[1] = r.x(), q[2] = r.y(), q[3] = r.z();
+  };
+  if (IsFree(m, s.body)) {
+    mjtNum* q = m->qpos0 + m->jnt_qposadr[m->body_jntadr[s.body]];
+    for (int i = 0; i < 3; ++i) q[i] = s.p_W(i);
+    turn(q + 3);
+  } else {
+    for (int i = 0; i < 3; ++i) m->body_pos[3 * s.body + i] = s.p_W(i);
+    turn(m->body_quat + 4 * s.body);
+  }
+  if (s.scale != 1) ScaleSubtree(m, s.body, s.scale);
+}
+
 }  // namespace
 
 void CheckEncounter(const Scenario& sc) {
@@ -274,80 +360,16 @@ void ApplyEncounter(mjModel* m, Scenario* sc) {
   EncounterSpec& spec = sc->encounter;
   if (!spec.enabled()) return;
   if (sc->explore.enabled) FailAt(spec.where, "an encounter needs the mission's waypoints; exploration plans its own");
-  std::vector<std::string> draws;
-  std::mt19937_64 rng(sc->seed * 0x9E3779B97F4A7C15ULL + 0x5AA);  // as a batch's generator for this seed
-  DrawEncounter(spec, &rng, &draws);
-  Values v = FixedValues(spec);
-  for (const auto& d : draws) {  // "encounter.KEY=VALUE"
-    const std::string kv = d.substr(std::string("encounter.").size());
-    const std::string k = kv.substr(0, kv.find('=')), val = kv.substr(kv.find('=') + 1);
-    double x = 0;
-    if (k == "object") {
-      v.object = val;
-    } else if (ParseNumber(val, &x)) {
-      v.num[k] = x;
-    }
-  }
+  const Values v = DrawnValues(*sc);
   nlohmann::json drawn = nlohmann::json::object();
   drawn["object"] = v.object;
   for (const auto& [k, x] : v.num) drawn[k] = x;
   nlohmann::json rec = {{"kind", spec.kind == EncounterSpec::Kind::kThrow ? "throw" : "place"}, {"drawn", drawn}};
   if (spec.kind == EncounterSpec::Kind::kThrow) {
-    const ThrowSolution s = SolveThrow(*sc, m, v);
-    Event e;
-    e.kind = Event::Kind::kLaunch;
-    e.t = s.t_launch;
-    e.body = v.object;
-    e.p_W = s.p_launch_W;
-    e.v_W = s.v_obj_W;
-    e.lift_s = s.lift_s;
-    sc->events.push_back(e);
-    rec["launch"] = {{"t_s", s.t_launch},
-                     {"position", Vec(s.p_launch_W)},
-                     {"velocity", Vec(s.v_obj_W)},
-                     {"lift_s", s.lift_s},
-                     {"event", sc->events.size() - 1}};
-    rec["cpa"] = {{"t_s", s.t_cpa},
-                  {"drone_position", Vec(s.p_drone_cpa_W)},
-                  {"drone_velocity", Vec(s.v_drone_cpa_W)},
-                  {"drone_yaw_deg", s.yaw_cpa / kDeg},
-                  {"object_position", Vec(s.p_obj_cpa_W)},
-                  {"relative_velocity", Vec(s.v_rel_W)}};
+    ApplyThrow(m, v, sc, rec);
   } else {
     const PlaceSolution s = SolvePlace(*sc, m, v);
-    const Eigen::Quaterniond q_yaw(Eigen::AngleAxisd(s.yaw, Eigen::Vector3d::UnitZ()));
-    auto turn = [&q_yaw](mjtNum* q) {  // q <- q_yaw * q, MuJoCo's (w, x, y, z)
-      const Eigen::Quaterniond r = q_yaw * Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
-      q[0] = r.w(), q[1] = r.x(), q[2] = r.y(), q[3] = r.z();
-    };
-    if (IsFree(m, s.body)) {
-      mjtNum* q = m->qpos0 + m->jnt_qposadr[m->body_jntadr[s.body]];
-      for (int i = 0; i < 3; ++i) q[i] = s.p_W(i);
-      turn(q + 3);
-    } else {
-      for (int i = 0; i < 3; ++i) m->body_pos[3 * s.body + i] = s.p_W(i);
-      turn(m->body_quat + 4 * s.body);
-    }
-    if (s.scale != 1) {
-      for (int b = 0; b < m->nbody; ++b) {  // descendants' offsets
-        int a = m->body_parentid[b];
-        while (a > 0 && a != s.body) a = m->body_parentid[a];
-        if (b != s.body && a == s.body) {
-          for (int i = 0; i < 3; ++i) m->body_pos[3 * b + i] *= s.scale;
-        }
-      }
-      for (int g = 0; g < m->ngeom; ++g) {
-        int a = m->geom_bodyid[g];
-        while (a > 0 && a != s.body) a = m->body_parentid[a];
-        if (a != s.body) continue;
-        for (int i = 0; i < 3; ++i) {
-          m->geom_size[3 * g + i] *= s.scale;
-          m->geom_pos[3 * g + i] *= s.scale;
-        }
-        m->geom_rbound[g] *= s.scale;
-        m->geom_sameframe[g] = 0;  // its offset is no longer the body's or the inertial frame's
-      }
-    }
+    Place(m, s);
     rec["placement"] = {{"position", Vec(s.p_W)},
                         {"yaw_deg", s.yaw / kDeg},
                         {"scale", s.scale},

@@ -413,23 +413,9 @@ std::string DiagnoseAllocation(const std::vector<control::Rotor>& rotors, const 
   return s;
 }
 
-}  // namespace
-
-ModelPtr LoadComposedModel(const std::string& world_path, const VehicleConfig& vehicle,
-                           std::vector<std::string>* warnings) {
-  return Compose(world_path, vehicle.model_path, &vehicle, warnings);
-}
-
-ModelPtr LoadComposedModel(const std::string& world_path, const std::string& vehicle_model_path) {
-  std::vector<std::string> warnings;
-  ModelPtr m = Compose(world_path, vehicle_model_path, nullptr, &warnings);
-  for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  return m;
-}
-
-Vehicle BindVehicle(mjModel* m, const VehicleConfig& config, std::vector<std::string> warnings) {
-  Vehicle v;
-  v.warnings = std::move(warnings);
+// v's body, its free joint's addresses and the rotor lag; throws unless the body is a
+// child of the world with one free joint.
+void BindBody(const mjModel* m, const VehicleConfig& config, Vehicle& v) {
   const std::string& where = config.config_path;
   v.body_id = mj_name2id(m, mjOBJ_BODY, config.body.c_str());
   if (v.body_id < 0)
@@ -441,28 +427,34 @@ Vehicle BindVehicle(mjModel* m, const VehicleConfig& config, std::vector<std::st
   v.qpos_adr = m->jnt_qposadr[jnt];
   v.qvel_adr = m->jnt_dofadr[jnt];
   v.motor_tau_s = config.motor_tau_s;
+}
 
-  // Mass and inertia of the whole vehicle subtree about its CoM, body frame.
-  // MuJoCo stores each body's principal inertia and frame; combine them (parallel axes).
-  Eigen::Vector3d c_B = Eigen::Vector3d::Zero();
-  double mass = 0;
+// The bodies of body_id's subtree, itself included, in id order. Child bodies are
+// expressed in their parent's frame; the vehicle is normally a single body, and nested
+// bodies must be rigidly attached (weld) to be valid here.
+std::vector<int> RigidSubtree(const mjModel* m, const VehicleConfig& config, int body_id) {
   std::vector<int> bodies;
   for (int b = 0; b < m->nbody; ++b) {
     int r = b;
-    while (r != 0 && r != v.body_id) r = m->body_parentid[r];
-    if (r == v.body_id) bodies.push_back(b);
+    while (r != 0 && r != body_id) r = m->body_parentid[r];
+    if (r == body_id) bodies.push_back(b);
   }
-  // Child bodies are expressed in their parent's frame; the vehicle is normally a
-  // single body, and nested bodies must be rigidly attached (weld) to be valid here.
   for (int b : bodies) {
-    if (b != v.body_id && m->body_jntnum[b] != 0) {
-      throw InputError(where + ": body '" + config.body + "' has jointed child bodies; a rigid multirotor is expected");
+    if (b != body_id && m->body_jntnum[b] != 0) {
+      throw InputError(config.config_path + ": body '" + config.body +
+                       "' has jointed child bodies; a rigid multirotor is expected");
     }
   }
-  // Poses of each body relative to the vehicle body via the model's default pose.
-  const DataPtr data(mj_makeData(m));
-  mjData* d = data.get();
-  mj_forward(m, d);
+  return bodies;
+}
+
+// v.body: mass and inertia of the whole vehicle subtree about its CoM, body frame, from
+// the default pose in d. MuJoCo stores each body's principal inertia and frame; they are
+// combined by parallel axes. Returns the CoM in the body frame [m].
+Eigen::Vector3d SubtreeInertia(const mjModel* m, const mjData* d, const VehicleConfig& config,
+                               const std::vector<int>& bodies, Vehicle& v) {
+  Eigen::Vector3d c_B = Eigen::Vector3d::Zero();
+  double mass = 0;
   Eigen::Map<const RowMat3> R_WB(d->xmat + 9 * v.body_id);
   const Eigen::Vector3d p_WB(d->xpos + 3 * v.body_id);
   std::vector<Eigen::Vector3d> c_Bs;
@@ -477,7 +469,7 @@ Vehicle BindVehicle(mjModel* m, const VehicleConfig& config, std::vector<std::st
     mass += m->body_mass[b];
     c_B += m->body_mass[b] * p_BI;
   }
-  if (!(mass > 0)) throw InputError(where + ": body '" + config.body + "' has no mass");
+  if (!(mass > 0)) throw InputError(config.config_path + ": body '" + config.body + "' has no mass");
   c_B /= mass;
   Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
   for (size_t i = 0; i < bodies.size(); ++i) {
@@ -486,66 +478,80 @@ Vehicle BindVehicle(mjModel* m, const VehicleConfig& config, std::vector<std::st
   }
   v.body.mass_kg = mass;
   v.body.J_B = J;
+  return c_B;
+}
 
-  const int n = static_cast<int>(config.rotors.size());
-  v.actuator_ids.resize(n);
-  v.ctrl_per_n.resize(n);
-  v.rotors.resize(n);
-  std::vector<double> gear_yaw(n);  // the gear's reaction torque per N [N m/N]
-  for (int i = 0; i < n; ++i) {
-    const std::string& name = config.rotors[i];
-    const int a = mj_name2id(m, mjOBJ_ACTUATOR, name.c_str());
-    const std::string key = config.rotors_where + ": actuator '" + name + "'";
-    if (a < 0) throw InputError(key + " not found in " + config.model_path);
-    if (m->actuator_trntype[a] != mjTRN_SITE) throw InputError(key + " must act on a site");
-    const int site = m->actuator_trnid[2 * a];
-    int sb = m->site_bodyid[site];
-    while (sb != 0 && sb != v.body_id) sb = m->body_parentid[sb];
-    if (sb != v.body_id) throw InputError(key + " acts on a site outside body '" + config.body + "'");
-    if (m->actuator_dyntype[a] != mjDYN_NONE || m->actuator_gaintype[a] != mjGAIN_FIXED ||
-        m->actuator_biastype[a] != mjBIAS_NONE || m->actuator_gainprm[a * mjNGAIN] != 1) {
-      throw InputError(key + " must be a plain motor (force = gear * ctrl); the rotor lag is applied by the simulator");
-    }
-    const mjtNum* gear = m->actuator_gear + 6 * a;
-    // Thrust along the site's z axis, which must be the body's z axis.
-    Eigen::Map<const RowMat3> R_WS(d->site_xmat + 9 * site);
-    const Eigen::Vector3d z_B = R_WB.transpose() * R_WS.col(2);
-    if (std::abs(gear[0]) > 1e-12 || std::abs(gear[1]) > 1e-12 || !(gear[2] > 0) || std::abs(gear[3]) > 1e-12 ||
-        std::abs(gear[4]) > 1e-12 || z_B.z() < 1 - 1e-9) {
-      throw InputError(key +
-                       ": expected thrust along the body's +z (gear \"0 0 g 0 0 k\" on a site aligned with the body)");
-    }
-    v.actuator_ids[i] = a;
-    v.ctrl_per_n[i] = 1.0 / gear[2];
-    control::Rotor& r = v.rotors[i];
-    r.p_BR = R_WB.transpose() * (Eigen::Vector3d(d->site_xpos + 3 * site) - p_WB) - c_B;
-    gear_yaw[i] = gear[5] / gear[2];
-    if (config.thrust_max_n) {
-      r.f_max_N = *config.thrust_max_n;
-      if (m->actuator_ctrllimited[a]) {
-        mjtNum* range = m->actuator_ctrlrange + 2 * a;
-        const double model_max_N = range[1] * gear[2];
-        if (std::abs(model_max_N - r.f_max_N) > 1e-9 * r.f_max_N) {
-          v.warnings.push_back(config.thrust_where + ": " + std::to_string(r.f_max_N) + " N contradicts actuator '" +
-                               name + "' (ctrlrange up to " + std::to_string(model_max_N) + " N) in " +
-                               config.model_path + "; the vehicle YAML wins: ctrlrange set to [" +
-                               std::to_string(std::min(range[0], 0.0)) + ", " + std::to_string(r.f_max_N / gear[2]) +
-                               "]");
-          range[1] = r.f_max_N / gear[2];
-        }
-        if (range[0] > 0) throw InputError(key + ": ctrlrange must include 0 (rotors can stop)");
+// Rotor a's thrust limit [N]: the vehicle YAML's (the actuator's ctrlrange set to it, with
+// a warning where they differed), else the ctrlrange's. key names the actuator for errors.
+double ThrustLimit(mjModel* m, int a, const VehicleConfig& config, const std::string& name, const std::string& key,
+                   std::vector<std::string>& warnings) {
+  const mjtNum* gear = m->actuator_gear + 6 * a;
+  double f_max_N = 0;
+  if (config.thrust_max_n) {
+    f_max_N = *config.thrust_max_n;
+    if (m->actuator_ctrllimited[a]) {
+      mjtNum* range = m->actuator_ctrlrange + 2 * a;
+      const double model_max_N = range[1] * gear[2];
+      if (std::abs(model_max_N - f_max_N) > 1e-9 * f_max_N) {
+        warnings.push_back(config.thrust_where + ": " + std::to_string(f_max_N) + " N contradicts actuator '" + name +
+                           "' (ctrlrange up to " + std::to_string(model_max_N) + " N) in " + config.model_path +
+                           "; the vehicle YAML wins: ctrlrange set to [" + std::to_string(std::min(range[0], 0.0)) +
+                           ", " + std::to_string(f_max_N / gear[2]) + "]");
+        range[1] = f_max_N / gear[2];
       }
-    } else if (m->actuator_ctrllimited[a]) {
-      r.f_max_N = m->actuator_ctrlrange[2 * a + 1] * gear[2];
-      if (m->actuator_ctrlrange[2 * a] > 0) throw InputError(key + ": ctrlrange must include 0 (rotors can stop)");
-    } else {
-      throw InputError(key + " has no ctrlrange; give thrust_max_n in " + where);
+      if (range[0] > 0) throw InputError(key + ": ctrlrange must include 0 (rotors can stop)");
     }
-    if (!(r.f_max_N > 0)) throw InputError(key + ": thrust limit must be positive");
+  } else if (m->actuator_ctrllimited[a]) {
+    f_max_N = m->actuator_ctrlrange[2 * a + 1] * gear[2];
+    if (m->actuator_ctrlrange[2 * a] > 0) throw InputError(key + ": ctrlrange must include 0 (rotors can stop)");
+  } else {
+    throw InputError(key + " has no ctrlrange; give thrust_max_n in " + config.config_path);
   }
+  if (!(f_max_N > 0)) throw InputError(key + ": thrust limit must be positive");
+  return f_max_N;
+}
 
-  // Spin directions: the list, the number with signs alternating by azimuth about z_B
-  // from rotors[0], or the gear.
+// Binds rotor i (config.rotors[i]) of v: its actuator, thrust per control unit, position
+// about the CoM c_B and thrust limit; throws unless it is a plain motor on a site of the
+// vehicle pushing along the body's +z. Returns its gear's reaction torque per N [N m/N].
+double BindRotor(mjModel* m, const mjData* d, const VehicleConfig& config, int i, const Eigen::Vector3d& c_B,
+                 Vehicle& v) {
+  const std::string& name = config.rotors[i];
+  const int a = mj_name2id(m, mjOBJ_ACTUATOR, name.c_str());
+  const std::string key = config.rotors_where + ": actuator '" + name + "'";
+  if (a < 0) throw InputError(key + " not found in " + config.model_path);
+  if (m->actuator_trntype[a] != mjTRN_SITE) throw InputError(key + " must act on a site");
+  const int site = m->actuator_trnid[2 * a];
+  int sb = m->site_bodyid[site];
+  while (sb != 0 && sb != v.body_id) sb = m->body_parentid[sb];
+  if (sb != v.body_id) throw InputError(key + " acts on a site outside body '" + config.body + "'");
+  if (m->actuator_dyntype[a] != mjDYN_NONE || m->actuator_gaintype[a] != mjGAIN_FIXED ||
+      m->actuator_biastype[a] != mjBIAS_NONE || m->actuator_gainprm[a * mjNGAIN] != 1) {
+    throw InputError(key + " must be a plain motor (force = gear * ctrl); the rotor lag is applied by the simulator");
+  }
+  const mjtNum* gear = m->actuator_gear + 6 * a;
+  // Thrust along the site's z axis, which must be the body's z axis.
+  Eigen::Map<const RowMat3> R_WB(d->xmat + 9 * v.body_id);
+  const Eigen::Vector3d p_WB(d->xpos + 3 * v.body_id);
+  Eigen::Map<const RowMat3> R_WS(d->site_xmat + 9 * site);
+  const Eigen::Vector3d z_B = R_WB.transpose() * R_WS.col(2);
+  if (std::abs(gear[0]) > 1e-12 || std::abs(gear[1]) > 1e-12 || !(gear[2] > 0) || std::abs(gear[3]) > 1e-12 ||
+      std::abs(gear[4]) > 1e-12 || z_B.z() < 1 - 1e-9) {
+    throw InputError(key +
+                     ": expected thrust along the body's +z (gear \"0 0 g 0 0 k\" on a site aligned with the body)");
+  }
+  v.actuator_ids[i] = a;
+  v.ctrl_per_n[i] = 1.0 / gear[2];
+  control::Rotor& r = v.rotors[i];
+  r.p_BR = R_WB.transpose() * (Eigen::Vector3d(d->site_xpos + 3 * site) - p_WB) - c_B;
+  r.f_max_N = ThrustLimit(m, a, config, name, key, v.warnings);
+  return gear[5] / gear[2];
+}
+
+// The rotors' spin directions (yaw_coeff_m): the list, the number with signs alternating
+// by azimuth about z_B from rotors[0], or the gear (gear_yaw). Returns where they came from.
+std::string AssignSpins(const VehicleConfig& config, const std::vector<double>& gear_yaw, Vehicle& v) {
+  const int n = static_cast<int>(config.rotors.size());
   std::string yaw_source = config.yaw_where;
   if (!config.yaw_coeff_list_m.empty()) {
     for (int i = 0; i < n; ++i) v.rotors[i].yaw_coeff_m = config.yaw_coeff_list_m[i];
@@ -575,10 +581,15 @@ Vehicle BindVehicle(mjModel* m, const VehicleConfig& config, std::vector<std::st
     for (int i = 0; i < n; ++i) v.rotors[i].yaw_coeff_m = gear_yaw[i];
     bool any = false;
     for (const auto& r : v.rotors) any |= r.yaw_coeff_m != 0;
-    if (!any) throw InputError(where + ": the rotors' gear has no yaw torque; give yaw_coeff_m");
+    if (!any) throw InputError(config.config_path + ": the rotors' gear has no yaw torque; give yaw_coeff_m");
   }
-  // The physics applies what the mixer assumes: gear[5] = yaw_coeff * gear[2].
-  for (int i = 0; i < n; ++i) {
+  return yaw_source;
+}
+
+// The physics applies what the mixer assumes: gear[5] = yaw_coeff * gear[2] (with a
+// warning where the model's gear said otherwise).
+void MatchGearToSpins(mjModel* m, const VehicleConfig& config, const std::vector<double>& gear_yaw, Vehicle& v) {
+  for (size_t i = 0; i < v.rotors.size(); ++i) {
     mjtNum* gear = m->actuator_gear + 6 * v.actuator_ids[i];
     const double k = v.rotors[i].yaw_coeff_m;
     if (gear_yaw[i] == k) continue;
@@ -589,6 +600,10 @@ Vehicle BindVehicle(mjModel* m, const VehicleConfig& config, std::vector<std::st
     }
     gear[5] = k * gear[2];
   }
+}
+
+// Throws, with a diagnosis, unless the rotors' allocation is well enough conditioned.
+void CheckAllocation(const VehicleConfig& config, const Vehicle& v, const std::string& yaw_source) {
   const double rcond = control::AllocationRcond(control::AllocationMatrix(v.rotors));
   if (!(rcond >= kMinLoadRcond)) {
     std::ostringstream os;
@@ -598,6 +613,41 @@ Vehicle BindVehicle(mjModel* m, const VehicleConfig& config, std::vector<std::st
        << "): " << DiagnoseAllocation(v.rotors, config.rotors);
     throw InputError(os.str());
   }
+}
+
+}  // namespace
+
+ModelPtr LoadComposedModel(const std::string& world_path, const VehicleConfig& vehicle,
+                           std::vector<std::string>* warnings) {
+  return Compose(world_path, vehicle.model_path, &vehicle, warnings);
+}
+
+ModelPtr LoadComposedModel(const std::string& world_path, const std::string& vehicle_model_path) {
+  std::vector<std::string> warnings;
+  ModelPtr m = Compose(world_path, vehicle_model_path, nullptr, &warnings);
+  for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return m;
+}
+
+Vehicle BindVehicle(mjModel* m, const VehicleConfig& config, std::vector<std::string> warnings) {
+  Vehicle v;
+  v.warnings = std::move(warnings);
+  BindBody(m, config, v);
+  const std::vector<int> bodies = RigidSubtree(m, config, v.body_id);
+  // Poses of each body relative to the vehicle body via the model's default pose.
+  const DataPtr data(mj_makeData(m));
+  mjData* d = data.get();
+  mj_forward(m, d);
+  const Eigen::Vector3d c_B = SubtreeInertia(m, d, config, bodies, v);
+  const int n = static_cast<int>(config.rotors.size());
+  v.actuator_ids.resize(n);
+  v.ctrl_per_n.resize(n);
+  v.rotors.resize(n);
+  std::vector<double> gear_yaw(n);  // the gear's reaction torque per N [N m/N]
+  for (int i = 0; i < n; ++i) gear_yaw[i] = BindRotor(m, d, config, i, c_B, v);
+  const std::string yaw_source = AssignSpins(config, gear_yaw, v);
+  MatchGearToSpins(m, config, gear_yaw, v);
+  CheckAllocation(config, v, yaw_source);
   HideBodyFromCameras(m, v.body_id);
   return v;
 }
