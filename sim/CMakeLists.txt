@@ -11,6 +11,9 @@
 #   loop      one run: runner, schedule, flight stack, recorder, exploration, provenance
 #   campaign  batches, locks, statistics, regress, JUnit, metric registry and schema;
 #             beside loop (a batch runs `saa_sim run` as child processes)
+#   rare      the rare-event engine: falsification (cross-entropy search) and failure
+#             probabilities (OpenTURNS' NAIS, subset sampling); above base only:
+#             it knows no simulator
 #   cli       the saa_sim program
 function(saa_sim_layer name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
@@ -37,6 +40,8 @@ saa_sim_layer(loop ${SAA_VERSION_CC} DEPS saa_sim_saa octomap)
 add_dependencies(saa_sim_loop saa_version)
 
 saa_sim_layer(campaign DEPS saa_sim_world)
+find_package(OpenTURNS REQUIRED NO_MODULE)  # Debian libopenturns-dev: OpenTURNS 1.20, target OT
+saa_sim_layer(rare DEPS saa_sim_base OT)
 saa_sim_layer(cli DEPS saa_sim_loop saa_sim_campaign CLI11::CLI11)
 
 if(SAA_SANITIZE)
