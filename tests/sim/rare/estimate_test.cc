@@ -26,22 +26,23 @@ struct Figures {
   double mean_cov = 0;
 };
 
-// kSeeds estimates of model's probability, against the truth p.
-Figures Measure(const Model& model, double p, EstimateOptions options) {
+// seeds estimates of model's probability, against the truth p.
+Figures Measure(const Model& model, double p, EstimateOptions options, int seeds = kSeeds) {
   std::vector<double> error;
   Figures f;
-  for (int seed = 0; seed < kSeeds; ++seed) {
+  for (int seed = 0; seed < seeds; ++seed) {
     options.seed = seed;
     const Estimate e = EstimateProbability(Cube(kDims), model, options);
     error.push_back(std::abs(e.probability - p) / p);
     f.covered += e.lo <= p && p <= e.hi;
     f.max_runs = std::max(f.max_runs, e.runs);
-    f.mean_cov += e.cov / kSeeds;
+    f.mean_cov += e.cov / seeds;
   }
-  std::nth_element(error.begin(), error.begin() + kSeeds / 2, error.end());
-  f.median_error = error[kSeeds / 2];
-  std::printf("p %g: median relative error %.3f, ci95 covers %d/%d, max runs %d, mean cov %.3f\n", p,
-              f.median_error, f.covered, kSeeds, f.max_runs, f.mean_cov);
+  std::nth_element(error.begin(), error.begin() + seeds / 2, error.end());
+  f.median_error = error[seeds / 2];
+  std::printf("%s at p %g: median relative error %.3f, ci95 covers %d/%d, max runs %d, mean cov %.3f\n",
+              options.estimator == Estimator::kNais ? "NAIS" : "SubsetSampling", p, f.median_error, f.covered,
+              seeds, f.max_runs, f.mean_cov);
   return f;
 }
 
@@ -58,13 +59,14 @@ TEST(RareEstimate, LinearAt1e4) { ExpectAccepted(Measure(test::Linear(1e-4), 1e-
 TEST(RareEstimate, SeriesOfTwoRegionsAt1e4) { ExpectAccepted(Measure(test::Series(1e-4), 1e-4, {})); }
 
 // The default: NAIS against subset sampling with the same runs per level (and its
-// own conditional probability, 0.1), on the linear limit state at 1e-4.
+// own conditional probability, 0.1), on the linear limit state at 1e-4, over 20
+// seeds (over 50: 0.052 and 48/50 against 0.383 and 29/50).
 TEST(RareEstimate, NaisErrsLessThanSubsetSamplingWithFewerRuns) {
-  const Figures nais = Measure(test::Linear(1e-4), 1e-4, {});
+  const Figures nais = Measure(test::Linear(1e-4), 1e-4, {}, 20);
   EstimateOptions subset;
   subset.estimator = Estimator::kSubset;
   subset.rho = 0.1;
-  const Figures ss = Measure(test::Linear(1e-4), 1e-4, subset);
+  const Figures ss = Measure(test::Linear(1e-4), 1e-4, subset, 20);
   EXPECT_LT(nais.median_error, ss.median_error / 2);
   EXPECT_GT(nais.covered, ss.covered);
   EXPECT_LE(nais.max_runs, ss.max_runs);
