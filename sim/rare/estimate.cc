@@ -31,9 +31,9 @@ struct LevelCap {};
 // functions it keeps).
 struct StratumRun {
   const Model* model = nullptr;
-  std::vector<int> k;       // the stratum's options
-  double threshold = 0;     // m
-  uint64_t seed = 0;        // the estimate's
+  std::vector<int> k;         // the stratum's options
+  double threshold = 0;       // m
+  uint64_t seed = 0;          // the estimate's
   uint64_t* index = nullptr;  // the estimate's next run index, across strata
   int max_levels = 0;
   int levels = 0, runs = 0;

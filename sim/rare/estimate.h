@@ -40,12 +40,12 @@ namespace saa::sim::rare {
 enum class Estimator { kNais, kSubset };
 
 struct EstimateOptions {
-  double threshold = 0;                   // robustness at or below which a run fails (m)
-  uint64_t seed = 0;                      // seeds every stratum's sampler and, by DrawSeed, every run
-  Estimator estimator = Estimator::kNais;  // NAIS: the lower error at equal runs (estimate_test.cc)
-  int level_size = 800;                   // runs per level: 4 or 5 levels at p = 1e-4
-  double rho = 0.2;                       // NAIS quantile level / subset conditional probability
-  int max_levels = 10;                    // levels a stratum may fly before stopping unreached
+  double threshold = 0;                    // robustness at or below which a run fails (m)
+  uint64_t seed = 0;                       // seeds every stratum's sampler and, by DrawSeed, every run
+  Estimator estimator = Estimator::kNais;  // NAIS: the lower error at fewer runs (estimate_test.cc)
+  int level_size = 800;                    // runs per level: 3 to 5 levels at p = 1e-4 in 7-D
+  double rho = 0.2;                        // NAIS quantile level / subset conditional probability
+  int max_levels = 10;                     // levels a stratum may fly before stopping unreached
 };
 
 struct StratumEstimate {
@@ -53,17 +53,17 @@ struct StratumEstimate {
   double probability = 0;  // in the stratum
   double variance = 0;     // of probability
   int runs = 0;
-  int levels = 0;          // batches flown
+  int levels = 0;          // batches flown, one per level
   bool reached = true;     // false: stopped at max_levels, plain Monte Carlo on the first level
 };
 
 struct Estimate {
   double probability = 0;
-  double lo = 0, hi = 0;        // ci95
-  double cov = 0;               // coefficient of variation sqrt(var) / p; NaN when p = 0
-  int runs = 0;                 // evaluations in all strata
-  std::string estimator;        // "NAIS" or "SubsetSampling"
-  double mc_equivalent_runs = 0;  // uniform Monte Carlo runs for the same cov: (1 - p) / (p cov^2)
+  double lo = 0, hi = 0;          // ci95
+  double cov = 0;                 // coefficient of variation sqrt(var) / p; NaN when p = 0
+  int runs = 0;                   // evaluations in all strata
+  std::string estimator;          // "NAIS" or "SubsetSampling"
+  double mc_equivalent_runs = 0;  // uniform Monte Carlo runs for the same cov: (1 - p) / (p cov^2); NaN when p = 0
   std::vector<StratumEstimate> strata;
 };
 

@@ -14,7 +14,7 @@ namespace {
 
 // The CE sampling distribution: normals clipped to [0, 1] and categoricals.
 struct Sampler {
-  std::vector<double> mu, sigma;     // per range, in u
+  std::vector<double> mu, sigma;       // per range, in u
   std::vector<std::vector<double>> q;  // per choice, per option
 };
 
@@ -93,6 +93,8 @@ FalsifyPlan PlanFalsify(const Space& space, const FalsifyOptions& options) {
   if (!(options.sigma_smoothing > 0 && options.sigma_smoothing <= 1)) {
     throw InputError("sigma smoothing is not in (0, 1]");
   }
+  if (!(options.link >= 0)) throw InputError("link distance is negative");
+  if (!std::isfinite(options.threshold)) throw InputError("threshold is not finite");
   FalsifyPlan plan;
   plan.generation_size = options.generation_size > 0 ? options.generation_size : DefaultGenerationSize(space);
   if (options.budget < 2 * plan.generation_size) {

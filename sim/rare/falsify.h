@@ -12,8 +12,10 @@
 // (the ceil(elite N) least robust draws of the generation) refit it, smoothed:
 // theta <- a theta_elite + (1 - a) theta, with a = smoothing for mu and q and a
 // dynamic, shrinking one for sigma (falsify.cc's Refit).
-// Discrete choices are so searched jointly with the ranges, by a categorical CE
-// distribution, in one batch per generation.
+// Discrete choices are thus searched jointly with the ranges, by a categorical CE
+// distribution, in one batch per generation. Not CMA-ES: OpenTURNS 1.20's Pagmo
+// "cmaes" asks for one point per call (pagmo 2.18's cmaes has no batch
+// evaluator), so a generation could not fly as one parallel batch.
 #pragma once
 
 #include <cstdint>
@@ -24,15 +26,15 @@
 namespace saa::sim::rare {
 
 struct FalsifyOptions {
-  int budget = 0;          // runs in all; at least two generations
-  int generation_size = 0; // runs per generation; 0: DefaultGenerationSize
-  double threshold = 0;    // robustness at or below which a run fails (m)
-  uint64_t seed = 0;       // seeds the sampler and, by DrawSeed, every run
-  double elite = 0.2;      // fraction of a generation that refits the distribution
-  double smoothing = 0.9;  // weight of the elite's fit of mu and q against the previous ones
-  double sigma_smoothing = 0.8;  // beta: sigma's weight at generation 1, shrinking after
+  int budget = 0;                // runs in all; at least two generations
+  int generation_size = 0;       // runs per generation; 0: DefaultGenerationSize
+  double threshold = 0;          // robustness at or below which a run fails (m)
+  uint64_t seed = 0;             // seeds the sampler and, by DrawSeed, every run
+  double elite = 0.2;            // fraction of a generation that refits the distribution
+  double smoothing = 0.9;        // alpha: the elite's weight in mu and q
+  double sigma_smoothing = 0.8;  // beta: the elite's weight in sigma at generation 1, shrinking
   double sigma_power = 7;        // q_power: how fast that weight shrinks
-  double link = 0.15;      // failure modes' single-linkage distance (cluster.h), [0,1] units
+  double link = 0.15;            // failure modes' single-linkage distance (cluster.h), [0,1] units
 };
 
 struct FalsifyPlan {

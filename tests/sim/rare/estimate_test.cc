@@ -109,7 +109,9 @@ TEST(RareEstimate, ChoicesAreStrataCombinedByTheirProbabilities) {
   Space space = Cube(kDims);
   space.choices.push_back({"object", {0.75, 0.25}});
   const Model at_1e3 = test::Linear(1e-3), at_1e4 = test::Linear(1e-4);
-  const Model by_object = [&](const std::vector<Draw>& batch) { return batch[0].k[0] == 0 ? at_1e3(batch) : at_1e4(batch); };
+  const Model by_object = [&](const std::vector<Draw>& batch) {
+    return batch[0].k[0] == 0 ? at_1e3(batch) : at_1e4(batch);  // a batch is one stratum's
+  };
   const double truth = 0.75e-3 + 0.25e-4;
   const Estimate e = EstimateProbability(space, by_object, {});
   ASSERT_EQ(e.strata.size(), 2u);

@@ -57,8 +57,9 @@ TEST(RareFalsify, FindsTheKnownMinimumWithinItsBudget) {
     const Evaluated& least = f.points[f.least];
     EXPECT_LE(least.robustness, -0.2 + 0.01) << "seed " << seed;
     EXPECT_EQ(least.draw.k[0], 2) << "seed " << seed;
-    EXPECT_GT(f.best[0], least.robustness + 0.1) << "seed " << seed;  // the uniform first generation is far from it
-    std::printf("seed %d: least %.4f (object %d), first generation %.4f\n", static_cast<int>(seed), least.robustness, least.draw.k[0], f.best[0]);
+    EXPECT_GT(f.best[0], least.robustness + 0.1) << "seed " << seed;  // the uniform first generation: far
+    std::printf("seed %d: least %.4f (object %d), first generation's %.4f\n", static_cast<int>(seed),
+                least.robustness, least.draw.k[0], f.best[0]);
     EXPECT_LE(f.best.back(), -0.2 + 0.01) << "seed " << seed;
   }
 }
