@@ -17,8 +17,8 @@ saa:
   perception_hz: 10
   latency_s: 0.05
 # The first tree on the line (tree0) is placed where the world has it, 5 m along
-# and 0.4 m to the left; each batch repeat moves it up to 0.3 m along and 0.2 m
-# across, and draws the cruise speed (`vary:`: batches only).
+# and 0.4 m to the left; each run moves it up to 0.3 m along and 0.2 m across, and
+# draws the cruise speed (`vary:`).
 encounter: {kind: place, object: tree0, along_m: 5, cross_m: 0.4}
 vary:
   - {key: mission.cruise_speed_mps, range: [1.4, 1.6]}

@@ -24,9 +24,10 @@ saa:
   enabled: true
   perception_hz: 10
   latency_s: 0.05
-# The tree is placed where the world has it (6 m along the line, on it); each batch
-# repeat draws it up to 0.5 m along and 0.15 m across (`vary:` applies to batches
-# only, so `saa_sim run` flies the paper's geometry).
+# The tree is placed where the world has it (6 m along the line, on it); each run
+# draws it up to 0.5 m along and 0.15 m across (`vary:`; a single `saa_sim run` draws
+# as the batch's first repeat, and --set encounter.along_m=6 --set encounter.cross_m=0
+# flies the paper's geometry).
 encounter: {kind: place, object: tree, along_m: 6, cross_m: 0}
 vary:
   - {key: encounter.along_m, range: [5.5, 6.5]}

@@ -2,7 +2,6 @@
 // error names the file, line and key path, and keys nobody asked for are errors.
 #pragma once
 
-#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -31,23 +30,6 @@ struct Bound {
 
 // "%g" of v, for messages.
 std::string FormatNumber(double v);
-
-// Draws every drawn parameter of a block (params: key -> a value with `range`
-// [lo, hi], drawn uniformly, or `choices`, one drawn uniformly) as the --draw
-// assignment "PREFIX.KEY=VALUE", in key order.
-template <class Params>
-void DrawParams(const std::string& prefix, const Params& params, std::mt19937_64* rng,
-                std::vector<std::string>* draws) {
-  for (const auto& [k, p] : params) {
-    if (p.range) {
-      draws->push_back(prefix + "." + k + "=" +
-                       FormatNumber(std::uniform_real_distribution<double>(p.range->first, p.range->second)(*rng)));
-    } else if (!p.choices.empty()) {
-      draws->push_back(prefix + "." + k + "=" +
-                       p.choices[std::uniform_int_distribution<size_t>(0, p.choices.size() - 1)(*rng)]);
-    }
-  }
-}
 
 // A view of one mapping in a document. Get* read a key, check its type and remember
 // that it was used; Finish() rejects every key not read.

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "sim/campaign/batch_expand.h"
+#include "sim/scenario/draws.h"
 #include "sim/campaign/summarize.h"
 #include "sim/world/encounter.h"
 #include "sim/base/errors.h"
@@ -159,21 +160,7 @@ std::vector<BatchRun> PlanBatch(const BatchCommand& cmd, int* repeat_out) {
       char id[16];
       std::snprintf(id, sizeof id, "_r%02d", r);
       run.id = repeat > 1 ? sc.name + id : sc.name;
-      // Monte Carlo: a generator per run, seeded from the base seed and the repeat.
-      std::mt19937_64 rng(run.seed * 0x9E3779B97F4A7C15ULL + 0x5AA);
-      for (const VarySpec& v : sc.vary) {
-        std::string value;
-        if (v.range) {
-          char buf[32];
-          std::snprintf(buf, sizeof buf, "%.6g", std::uniform_real_distribution<double>(v.range->first, v.range->second)(rng));
-          value = buf;
-        } else {
-          value = v.choices[std::uniform_int_distribution<size_t>(0, v.choices.size() - 1)(rng)];
-        }
-        run.draws.push_back(v.key + "=" + value);
-      }
-      DrawEncounter(sc.encounter, &rng, &run.draws);  // after vary's, so its draws are unchanged
-      DrawPerturb(sc.perturb, &rng, &run.draws);       // after the encounter's, for the same reason
+      run.draws = Draws(sc, run.seed);  // sim/scenario/draws.h: the one derivation and order
       ExpandRun(f, cmd.sets, run, configs, twins, &runs);  // configurations and twins; validates each
     }
   }

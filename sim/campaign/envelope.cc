@@ -70,7 +70,7 @@ struct Declared {
 };
 std::optional<Declared> DeclaredFor(const Scenario& sc, const std::string& key) {
   for (const VarySpec& v : sc.vary) {
-    if (v.key == key) return Declared{v.range, v.choices};
+    if (v.key == key) return Declared{v.param.range, v.param.choices};
   }
   auto find = [&](const std::string& prefix, const auto& params) -> std::optional<Declared> {
     if (key.rfind(prefix, 0) != 0) return std::nullopt;

@@ -159,6 +159,7 @@ void AddProvenanceAndTiming(std::vector<MetricInfo>* r) {
   r->push_back(Info("vehicle", "", "the vehicle config, mass [kg] and principal inertia [kg m^2]"));
   r->push_back(Info("batch", "", "the run's place in its batch: repeat, the values drawn, its configuration and twin"));
   r->push_back(Info("encounter", "", "an encounter's drawn values and the launch or placement derived from them"));
+  r->push_back(Info("drawn", "", "a single run of a file with drawn keys: what it drew, as its batch's first repeat"));
   r->push_back(Info("perturb", "", "the wind and state error flown (scenario perturb:), and their RMS and peak as seen"));
   r->push_back(Info("exploration", "", "exploration's record: path, replans by trigger, map size, timings"));
   r->push_back(Info("saa_algorithm", "", "the SAA algorithm that flew (saa.algorithm)"));

@@ -47,17 +47,18 @@ std::string TrajectoryRow(const TrajectorySample& r) {
 
 }  // namespace
 
-Recorder::Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc, const GroundTruth& truth,
+Recorder::Recorder(const mjModel* m, const Vehicle& vehicle, const RunPlan& plan, const GroundTruth& truth,
                    const mjData* d, RunLogs* logs, const SenseAvoid* saa)
     : m_(m),
       vehicle_(vehicle),
-      sc_(sc),
+      plan_(plan),
+      sc_(plan.scenario),
       truth_(truth),
       logs_(logs),
       saa_(saa),
-      saa_metrics_(sc.metrics.near_miss_m, sc.saa.bubble_radius_m, &logs->clearance(), &logs->decisions(),
+      saa_metrics_(plan.scenario.metrics.near_miss_m, plan.scenario.saa.bubble_radius_m, &logs->clearance(), &logs->decisions(),
                    saa ? saa->algorithm().columns() : std::vector<Column>{}),
-      taxonomy_(m, vehicle.body_id, sc, truth, d),
+      taxonomy_(m, vehicle.body_id, plan.scenario, truth, d),
       obstacles_(nlohmann::json::array()) {
   logs_->trajectory().Append(TrajectoryHeader(vehicle.rotors.size()));
   for (const ObstacleInfo& o : truth.Obstacles(d)) {
@@ -181,7 +182,8 @@ RunResult Recorder::Finish(const mjData* d, const std::string& crash, int stop_s
   j["pos_rmse_m"] = n_err_ ? std::sqrt(sq_err_sum_ / n_err_) : 0.0;
   j["max_tilt_deg"] = max_tilt_ * kRad2Deg;
   j["saa_enabled"] = sc_.saa.enabled;
-  if (sc_.encounter.enabled()) j["encounter"] = sc_.encounter.record;
+  if (!plan_.encounter.is_null()) j["encounter"] = plan_.encounter;
+  if (!sc_.drawn.empty()) j["drawn"] = sc_.drawn;
   if (saa_) {
     saa_metrics_.Write(j, true, saa_->algorithm_name(), saa_->algorithm().record());
   } else {
@@ -208,7 +210,7 @@ RunResult Recorder::Finish(const mjData* d, const std::string& crash, int stop_s
   }
   j["result"] = OutcomeName(res.outcome);
   j["reason"] = res.reason;
-  j["warnings"] = sc_.warnings;
+  j["warnings"] = plan_.warnings;
   j["provenance"] = Provenance();
   return res;
 }

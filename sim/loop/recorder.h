@@ -14,6 +14,7 @@
 #include "core/guidance/guidance.h"
 #include "sim/world/ground_truth.h"
 #include "sim/base/run_logs.h"
+#include "sim/loop/run_plan.h"
 #include "sim/loop/run_result.h"
 #include "sim/saa/saa_metrics.h"
 #include "sim/saa/sense_avoid.h"
@@ -30,7 +31,7 @@ class Recorder {
   // d: the state at the start (obstacles.json records the obstacles' start poses);
   // logs: where the CSV rows go as the run goes.
   // logs: where the CSV rows go as the run goes; saa: the SAA in the loop (null: off).
-  Recorder(const mjModel* m, const Vehicle& vehicle, const Scenario& sc, const GroundTruth& truth, const mjData* d,
+  Recorder(const mjModel* m, const Vehicle& vehicle, const RunPlan& plan, const GroundTruth& truth, const mjData* d,
            RunLogs* logs, const SenseAvoid* saa);
 
   Taxonomy& taxonomy() { return taxonomy_; }
@@ -61,6 +62,7 @@ class Recorder {
 
   const mjModel* m_;
   const Vehicle& vehicle_;
+  const RunPlan& plan_;
   const Scenario& sc_;
   const GroundTruth& truth_;
   RunLogs* logs_;

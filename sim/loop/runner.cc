@@ -18,6 +18,7 @@
 #include "sim/world/perturbation.h"
 #include "core/saa/decision_guidance.h"
 #include "sim/loop/recorder.h"
+#include "sim/scenario/draws.h"
 #include "sim/loop/schedule.h"
 #include "sim/base/stop_signal.h"
 #include "sim/saa/sense_avoid.h"
@@ -92,26 +93,30 @@ const char* OutcomeName(Outcome o) {
   return "crash";
 }
 
-Simulation::Simulation(const Scenario& scenario) : scenario_(scenario) {
-  ScenarioModel bound = LoadScenarioModel(scenario_);  // composed and bound; prints the vehicle's warnings
+Simulation::Simulation(const Scenario& scenario) {
+  plan_.scenario = Resolve(scenario);  // a file with drawn keys flies as its batch's first repeat
+  const Scenario& sc = plan_.scenario;
+  ScenarioModel bound = LoadScenarioModel(sc);  // composed and bound; prints the vehicle's warnings
   model_ = std::move(bound.model);
   vehicle_ = std::move(bound.vehicle);
-  scenario_.warnings.insert(scenario_.warnings.end(), vehicle_.warnings.begin(), vehicle_.warnings.end());
-  model_->opt.timestep = 1.0 / scenario_.rates.physics_hz;
-  ApplyEncounter(model_.get(), &scenario_);  // a throw becomes a launch event, a placement edits the model
-  events_ = BindEvents(model_.get(), scenario_.events, scenario_.path);
+  plan_.warnings = vehicle_.warnings;
+  model_->opt.timestep = 1.0 / sc.rates.physics_hz;
+  AppliedEncounter encounter = ApplyEncounter(model_.get(), sc);  // a throw is a launch, a placement edits the model
+  plan_.events = sc.events;
+  if (encounter.launch) plan_.events.push_back(*encounter.launch);
+  plan_.encounter = std::move(encounter.record);
+  events_ = BindEvents(model_.get(), plan_.events, sc.path);
   ground_truth_ = std::make_unique<GroundTruth>(model_.get(), vehicle_.body_id);
   data_.reset(mj_makeData(model_.get()));
-  if (scenario_.explore.enabled) {
-    exploration_truth_ = std::make_unique<ExplorationTruth>(
-        BindExploration(model_.get(), data_.get(), scenario_, *ground_truth_));
+  if (sc.explore.enabled) {
+    exploration_truth_ = std::make_unique<ExplorationTruth>(BindExploration(model_.get(), data_.get(), sc, *ground_truth_));
   }
-  if (scenario_.saa.enabled && !std::isfinite(GroundHeight(model_.get()))) {
-    const std::string w = scenario_.world_path +
+  if (sc.saa.enabled && !std::isfinite(GroundHeight(model_.get()))) {
+    const std::string w = sc.world_path +
                           ": no ground plane: the SAA's altitude is unknown, so its OG drops no ground points and "
                           "its avoid setpoints have no altitude floor";
     std::fprintf(stderr, "warning: %s\n", w.c_str());
-    scenario_.warnings.push_back(w);
+    plan_.warnings.push_back(w);
   }
 }
 
@@ -119,7 +124,7 @@ void Simulation::ResetState() {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   mj_resetData(m, d);
-  const StartState& s = scenario_.start;
+  const StartState& s = plan_.scenario.start;
   const Eigen::Quaterniond q = Eigen::AngleAxisd(s.yaw, Eigen::Vector3d::UnitZ()) *
                                Eigen::AngleAxisd(s.pitch, Eigen::Vector3d::UnitY()) *
                                Eigen::AngleAxisd(s.roll, Eigen::Vector3d::UnitX());
@@ -149,7 +154,7 @@ RunResult Simulation::Run(const RunOptions& opt) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   ResetState();
-  const Scenario& sc = scenario_;
+  const Scenario& sc = plan_.scenario;
   const double dt = m->opt.timestep;
   const Schedule schedule(RatesOf(sc), opt.stop_time_s >= 0 ? std::min(opt.stop_time_s, sc.duration_s) : sc.duration_s);
 
@@ -158,7 +163,7 @@ RunResult Simulation::Run(const RunOptions& opt) {
   std::unique_ptr<SenseAvoid> saa;
   if (sc.saa.enabled) saa = std::make_unique<SenseAvoid>(m, vehicle_, sc, opt.images, opt.images_dir, opt.run_dir);
   RunLogs none("", "");  // when the caller wants no logs
-  Recorder recorder(m, vehicle_, sc, *ground_truth_, d, opt.logs ? opt.logs : &none, saa.get());
+  Recorder recorder(m, vehicle_, plan_, *ground_truth_, d, opt.logs ? opt.logs : &none, saa.get());
   std::unique_ptr<Exploration> exploration;
   if (sc.explore.enabled) exploration = std::make_unique<Exploration>(m, sc, *ground_truth_, *exploration_truth_);
   guidance::MissionGuidance mission(sc.start.p_W, sc.start.yaw, sc.mission.waypoints, sc.mission.limits,

@@ -14,6 +14,7 @@
 #include "sim/world/events.h"
 #include "sim/loop/exploration.h"
 #include "sim/world/ground_truth.h"
+#include "sim/loop/run_plan.h"
 #include "sim/loop/run_result.h"
 #include "sim/scenario/scenario.h"
 #include "sim/world/world.h"
@@ -22,7 +23,9 @@ namespace saa::sim {
 
 class Simulation {
  public:
-  // Compiles the model and binds the vehicle; throws InputError on bad input.
+  // Resolves what the scenario still draws (sim/scenario/draws.h: as its batch's first
+  // repeat), compiles the model, binds the vehicle and solves the encounter; throws
+  // InputError on bad input.
   explicit Simulation(const Scenario& scenario);
   // Flies from the start to duration_s, or stops early at stop_time_s (< 0: never),
   // leaving the state at that time in data() (for `saa_sim render`).
@@ -32,11 +35,12 @@ class Simulation {
   const mjModel* model() const { return model_.get(); }
   mjData* data() { return data_.get(); }
   const Vehicle& vehicle() const { return vehicle_; }
+  const RunPlan& plan() const { return plan_; }
 
  private:
   void ResetState();
 
-  Scenario scenario_;
+  RunPlan plan_;
   ModelPtr model_;
   DataPtr data_;
   Vehicle vehicle_;

@@ -12,7 +12,6 @@
 
 namespace saa::sim {
 
-
 // Adds zero-mean Gaussian noise to an 8-bit image, saturating.
 void AddImageNoise(cv::Mat1b& img, double sigma, std::mt19937_64& rng);
 

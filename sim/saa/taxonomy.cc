@@ -104,9 +104,9 @@ Taxonomy::Taxonomy(const mjModel* m, int vehicle_body_id, const Scenario& sc, co
     obstacle_geoms_.push_back(o.geom_id);
     half_extent_m_[o.geom_id] = std::max(0.0, truth.HorizontalReach(d, {o.geom_id}, o.p_W));
   }
-  const nlohmann::json& rec = sc.encounter.record;
-  if (rec.is_object() && rec.contains("drawn") && rec["drawn"].contains("object")) {
-    const int body = mj_name2id(m, mjOBJ_BODY, rec["drawn"]["object"].get<std::string>().c_str());
+  const auto object = sc.encounter.params.find("object");  // the resolved encounter's body
+  if (sc.encounter.enabled() && object != sc.encounter.params.end()) {
+    const int body = mj_name2id(m, mjOBJ_BODY, object->second.text.c_str());
     if (body > 0) encounter_key_ = m->ngeom + m->body_rootid[body];
   }
 }

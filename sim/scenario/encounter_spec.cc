@@ -10,32 +10,32 @@
 namespace saa::sim {
 namespace {
 
-// One key of a kind: its default (absent: required) and the bound its numbers keep.
-struct KeyRule {
-  const char* key;
-  std::optional<double> fallback;  // absent: the key is required
-  enum Bound { kAny, kNonNegative, kPositive } bound = kAny;
-};
-const KeyRule kThrowKeys[] = {{"bearing_deg", 0.0},
-                              {"elevation_deg", 0.0},
-                              {"speed_mps", std::nullopt, KeyRule::kPositive},
-                              {"miss_m", 0.0, KeyRule::kNonNegative},
-                              {"miss_dir_deg", 0.0},
-                              {"range_m", std::nullopt, KeyRule::kPositive},
-                              {"t_cpa_s", std::nullopt, KeyRule::kNonNegative},
-                              {"lift_s", std::nullopt, KeyRule::kPositive}};  // optional: flight + 1 s
-const KeyRule kPlaceKeys[] = {{"along_m", std::nullopt, KeyRule::kNonNegative},
-                              {"cross_m", 0.0},
-                              {"yaw_deg", 0.0},
-                              {"scale", 1.0, KeyRule::kPositive}};
+// Every parameter's physical bound, so no draw can ask for what no encounter is.
+constexpr Bound kAngle{-360, 360, "[deg] at most one turn either way"};
+constexpr Bound kElevation{-90, 90, "[deg] from straight below to straight above"};
+constexpr Bound kSpeed{0.01, 100, "[m/s] closing speed: from 1 cm/s to 100 m/s, beyond any object a multirotor meets"};
+constexpr Bound kMiss{0, 100, "[m] miss distance at the CPA: beyond 100 m nothing is an encounter"};
+constexpr Bound kRange{0.01, 1000, "[m] from the launch to the CPA: up to 1 km"};
+constexpr Bound kTime{0, 1e6, "[s] within the longest run"};
+constexpr Bound kLift{0.01, 1e6, "[s] the weight is cancelled from 10 ms to the longest run"};
+constexpr Bound kAlong{0, 1e5, "[m] arc length along the nominal path, within the 100 km world"};
+constexpr Bound kCross{-1000, 1000, "[m] to the left of the path, within 1 km"};
+constexpr Bound kScale{0.01, 100, "scale of the placed body's primitive geoms, 1/100 to 100"};
 
-
-[[noreturn]] void FailAt(const std::string& where, const std::string& what) { throw InputError(where + ": " + what); }
-
-void CheckBound(const KeyRule& r, double v, const std::string& where) {
-  if (r.bound == KeyRule::kPositive && !(v > 0)) FailAt(where, "expected a positive number, got " + std::to_string(v));
-  if (r.bound == KeyRule::kNonNegative && v < 0) FailAt(where, "expected a number >= 0, got " + std::to_string(v));
-}
+const DrawnKey kThrowKeys[] = {{"object", std::nullopt, {}, DrawnKey::kName},
+                               {"bearing_deg", 0.0, kAngle},
+                               {"elevation_deg", 0.0, kElevation},
+                               {"speed_mps", std::nullopt, kSpeed},
+                               {"miss_m", 0.0, kMiss},
+                               {"miss_dir_deg", 0.0, kAngle},
+                               {"range_m", std::nullopt, kRange},
+                               {"t_cpa_s", std::nullopt, kTime},
+                               {"lift_s", std::nullopt, kLift, DrawnKey::kNumber, true}};  // absent: flight + 1 s
+const DrawnKey kPlaceKeys[] = {{"object", std::nullopt, {}, DrawnKey::kName},
+                               {"along_m", std::nullopt, kAlong},
+                               {"cross_m", 0.0, kCross},
+                               {"yaw_deg", 0.0, kAngle},
+                               {"scale", 1.0, kScale}};
 
 }  // namespace
 
@@ -47,69 +47,12 @@ EncounterSpec LoadEncounter(const YAML::Node& node, const std::string& file, con
   const std::string kind = m.RequireString("kind");
   if (kind != "throw" && kind != "place") m.Fail("kind", "expected 'throw' or 'place', got '" + kind + "'");
   spec.kind = kind == "throw" ? EncounterSpec::Kind::kThrow : EncounterSpec::Kind::kPlace;
-  std::vector<KeyRule> rules = {{"object", std::nullopt}};
   if (spec.kind == EncounterSpec::Kind::kThrow) {
-    rules.insert(rules.end(), std::begin(kThrowKeys), std::end(kThrowKeys));
+    ReadDrawnBlock(m, kThrowKeys, "", " for kind throw", &spec.params);
   } else {
-    rules.insert(rules.end(), std::begin(kPlaceKeys), std::end(kPlaceKeys));
+    ReadDrawnBlock(m, kPlaceKeys, "", " for kind place", &spec.params);
   }
-  for (const KeyRule& r : rules) {
-    const std::string key = r.key;
-    EncounterParam p;
-    p.where = m.Where(key);
-    const bool is_object = key == "object";
-    if (!m.Has(key)) {
-      (void)m.Raw(key);
-      if (r.fallback) {
-        p.value = *r.fallback;
-        spec.params[key] = p;
-      } else if (key != "lift_s") {
-        m.Fail(key, std::string("required for kind ") + kind);
-      }
-      continue;
-    }
-    const YAML::Node n = m.Raw(key);
-    auto number = [&](const YAML::Node& x, const std::string& where) {
-      double v = 0;
-      if (!x.IsScalar() || !YAML::convert<double>::decode(x, v) || !std::isfinite(v)) {
-        FailAt(where, "expected a number, [lo, hi] or {choices: [...]}");
-      }
-      CheckBound(r, v, where);
-      return v;
-    };
-    if (n.IsScalar()) {
-      if (is_object) {
-        p.text = n.Scalar();
-      } else {
-        p.value = number(n, p.where);
-      }
-    } else if (n.IsSequence() && !is_object) {
-      if (n.size() != 2) FailAt(p.where, "expected a range [lo, hi]");
-      const double lo = number(n[0], p.where), hi = number(n[1], p.where);
-      if (hi < lo) FailAt(p.where, "expected lo <= hi in [lo, hi]");
-      p.range = std::make_pair(lo, hi);
-    } else if (n.IsMap()) {
-      YamlMap c(n, file, "encounter." + key, overridden);
-      const YAML::Node list = c.Raw("choices");
-      c.Finish();
-      if (!list || !list.IsSequence() || list.size() == 0) FailAt(p.where, "expected {choices: [a non-empty list]}");
-      for (const auto& e : list) {
-        if (!e.IsScalar()) FailAt(p.where, "each choice is a single value");
-        if (!is_object) (void)number(e, p.where);
-        p.choices.push_back(e.Scalar());
-      }
-    } else {
-      FailAt(p.where, is_object ? "expected a body name or {choices: [names]}"
-                                : "expected a number, [lo, hi] or {choices: [...]}");
-    }
-    spec.params[key] = p;
-  }
-  m.Finish();
   return spec;
-}
-
-void DrawEncounter(const EncounterSpec& spec, std::mt19937_64* rng, std::vector<std::string>* draws) {
-  DrawParams("encounter", spec.params, rng, draws);
 }
 
 }  // namespace saa::sim

@@ -1,5 +1,6 @@
-// Encounter generators: a scenario's `encounter:` block makes each repeat of a
-// batch a different encounter, drawn from the run's seed like `vary:`.
+// Encounter generators: a scenario's `encounter:` block makes each run a different
+// encounter, its ranges and choices drawn with the run's other draws
+// (sim/scenario/draws.h).
 //
 // kind: throw  A free world body is thrown so that, were the drone to fly its
 //   mission unperturbed, the two would pass at miss_m at t_cpa_s. The encounter
@@ -29,13 +30,10 @@
 #pragma once
 
 #include <map>
-#include <nlohmann/json.hpp>
-#include <optional>
-#include <random>
 #include <set>
 #include <string>
-#include <utility>
-#include <vector>
+
+#include "sim/scenario/draws.h"
 
 namespace YAML {
 class Node;
@@ -45,30 +43,18 @@ namespace saa::sim {
 
 struct Scenario;
 
-struct EncounterParam {
-  std::optional<double> value;                     // a fixed number
-  std::string text;                                // a fixed name (object)
-  std::optional<std::pair<double, double>> range;  // [lo, hi], drawn uniformly
-  std::vector<std::string> choices;                // YAML scalars, one drawn uniformly
-  std::string where;                               // "FILE:LINE:COL: key 'encounter.K'", for messages
-  bool drawn() const { return range.has_value() || !choices.empty(); }
-};
+using EncounterParam = DrawnParam;
 
 struct EncounterSpec {
   enum class Kind { kNone, kThrow, kPlace };
   Kind kind = Kind::kNone;
   std::string where;                             // the block, for messages
   std::map<std::string, EncounterParam> params;  // by key: object, bearing_deg, ...
-  nlohmann::json record;                         // set by ApplyEncounter: metrics.json `encounter`
   bool enabled() const { return kind != Kind::kNone; }
 };
 
 // Reads the `encounter:` block (absent or null: kind kNone). Throws InputError
 // naming the file, line and key.
 EncounterSpec LoadEncounter(const YAML::Node& node, const std::string& file, const std::set<std::string>* overridden);
-
-// Draws every range and choice of spec (in key order) from rng and appends
-// "encounter.KEY=VALUE" to draws, as a batch passes them to its runs (--draw).
-void DrawEncounter(const EncounterSpec& spec, std::mt19937_64* rng, std::vector<std::string>* draws);
 
 }  // namespace saa::sim

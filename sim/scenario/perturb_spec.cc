@@ -23,69 +23,20 @@ constexpr Bound kPosBias{-10, 10, "[m] per axis, as the sigma"};
 constexpr Bound kVelBias{-10, 10, "[m/s] per axis, as the sigma"};
 constexpr Bound kNoiseTau{0, 1e3, "[s] 0: white (a fresh error every control step), up to longer than any run"};
 
-struct KeyRule {
-  const char* key;
-  double fallback;
-  Bound bound;
-};
-const KeyRule kWindKeys[] = {{"speed_mps", 0, kWindSpeed},
-                             {"toward_deg", 0, kDirectionDeg},
-                             {"vertical_mps", 0, kWindVertical},
-                             {"gust_sigma_xy_mps", 0, kGustSigma},
-                             {"gust_sigma_z_mps", 0, kGustSigma},
-                             {"gust_tau_s", WindValues{}.gust_tau_s, kTau},
-                             {"density_kgpm3", WindValues{}.density_kgpm3, kDensity}};
-const KeyRule kStateKeys[] = {{"pos_sigma_x_m", 0, kPosSigma},    {"pos_sigma_y_m", 0, kPosSigma},
-                              {"pos_sigma_z_m", 0, kPosSigma},    {"vel_sigma_x_mps", 0, kVelSigma},
-                              {"vel_sigma_y_mps", 0, kVelSigma},  {"vel_sigma_z_mps", 0, kVelSigma},
-                              {"pos_bias_x_m", 0, kPosBias},      {"pos_bias_y_m", 0, kPosBias},
-                              {"pos_bias_z_m", 0, kPosBias},      {"vel_bias_x_mps", 0, kVelBias},
-                              {"vel_bias_y_mps", 0, kVelBias},    {"vel_bias_z_mps", 0, kVelBias},
-                              {"tau_s", StateErrorValues{}.tau_s, kNoiseTau}};
-
-// One block's keys: a number, [lo, hi] or {choices: [...]}, each value within its bound.
-void LoadBlock(YamlMap m, const std::string& file, const std::string& prefix, const KeyRule* begin, const KeyRule* end,
-               const std::set<std::string>* overridden, std::map<std::string, PerturbParam>* out) {
-  for (const KeyRule* r = begin; r != end; ++r) {
-    PerturbParam p;
-    if (!m.Has(r->key)) {
-      (void)m.Raw(r->key);
-      p.value = r->fallback;
-      (*out)[prefix + "." + r->key] = p;
-      continue;
-    }
-    const YAML::Node n = m.Raw(r->key);
-    auto number = [&](const YAML::Node& x) {
-      double v = 0;
-      if (!x.IsScalar() || !YAML::convert<double>::decode(x, v) || !std::isfinite(v)) {
-        m.Fail(r->key, "expected a number, [lo, hi] or {choices: [...]}");
-      }
-      m.CheckRange(r->key, v, r->bound);
-      return v;
-    };
-    if (n.IsScalar()) {
-      p.value = number(n);
-    } else if (n.IsSequence()) {
-      if (n.size() != 2) m.Fail(r->key, "expected a range [lo, hi]");
-      const double lo = number(n[0]), hi = number(n[1]);
-      if (hi < lo) m.Fail(r->key, "expected lo <= hi in [lo, hi]");
-      p.range = std::make_pair(lo, hi);
-    } else if (n.IsMap()) {
-      YamlMap c(n, file, "perturb." + prefix + "." + r->key, overridden);
-      const YAML::Node list = c.Raw("choices");
-      c.Finish();
-      if (!list || !list.IsSequence() || list.size() == 0) m.Fail(r->key, "expected {choices: [a non-empty list]}");
-      for (const auto& e : list) {
-        (void)number(e);
-        p.choices.push_back(e.Scalar());
-      }
-    } else {
-      m.Fail(r->key, "expected a number, [lo, hi] or {choices: [...]}");
-    }
-    (*out)[prefix + "." + r->key] = p;
-  }
-  m.Finish();
-}
+const DrawnKey kWindKeys[] = {{"speed_mps", 0.0, kWindSpeed},
+                              {"toward_deg", 0.0, kDirectionDeg},
+                              {"vertical_mps", 0.0, kWindVertical},
+                              {"gust_sigma_xy_mps", 0.0, kGustSigma},
+                              {"gust_sigma_z_mps", 0.0, kGustSigma},
+                              {"gust_tau_s", WindValues{}.gust_tau_s, kTau},
+                              {"density_kgpm3", WindValues{}.density_kgpm3, kDensity}};
+const DrawnKey kStateKeys[] = {{"pos_sigma_x_m", 0.0, kPosSigma},   {"pos_sigma_y_m", 0.0, kPosSigma},
+                               {"pos_sigma_z_m", 0.0, kPosSigma},   {"vel_sigma_x_mps", 0.0, kVelSigma},
+                               {"vel_sigma_y_mps", 0.0, kVelSigma}, {"vel_sigma_z_mps", 0.0, kVelSigma},
+                               {"pos_bias_x_m", 0.0, kPosBias},     {"pos_bias_y_m", 0.0, kPosBias},
+                               {"pos_bias_z_m", 0.0, kPosBias},     {"vel_bias_x_mps", 0.0, kVelBias},
+                               {"vel_bias_y_mps", 0.0, kVelBias},   {"vel_bias_z_mps", 0.0, kVelBias},
+                               {"tau_s", StateErrorValues{}.tau_s, kNoiseTau}};
 
 }  // namespace
 
@@ -101,20 +52,17 @@ PerturbSpec LoadPerturb(const YAML::Node& node, const std::string& file, const s
   spec.wind = node["wind"] && !node["wind"].IsNull();
   spec.state_noise = node["state_noise"] && !node["state_noise"].IsNull();
   if (spec.wind) {
-    LoadBlock(m.Sub("wind"), file, "wind", std::begin(kWindKeys), std::end(kWindKeys), overridden, &spec.params);
+    YamlMap w = m.Sub("wind");
+    ReadDrawnBlock(w, kWindKeys, "wind.", "", &spec.params);
   }
   if (spec.state_noise) {
-    LoadBlock(m.Sub("state_noise"), file, "state_noise", std::begin(kStateKeys), std::end(kStateKeys), overridden,
-              &spec.params);
+    YamlMap n = m.Sub("state_noise");
+    ReadDrawnBlock(n, kStateKeys, "state_noise.", "", &spec.params);
   }
   (void)m.Raw("wind");
   (void)m.Raw("state_noise");
   m.Finish();  // any other key
   return spec;
-}
-
-void DrawPerturb(const PerturbSpec& spec, std::mt19937_64* rng, std::vector<std::string>* draws) {
-  DrawParams("perturb", spec.params, rng, draws);
 }
 
 }  // namespace saa::sim

@@ -24,7 +24,6 @@
 #pragma once
 
 #include <map>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
 #include <set>
@@ -34,6 +33,7 @@
 
 #include <Eigen/Core>
 
+#include "sim/scenario/draws.h"
 
 namespace YAML {
 class Node;
@@ -43,13 +43,7 @@ namespace saa::sim {
 
 struct Scenario;
 
-// One parameter: a number, a range [lo, hi] drawn uniformly, or {choices: [...]}.
-struct PerturbParam {
-  std::optional<double> value;                     // a fixed number
-  std::optional<std::pair<double, double>> range;  // [lo, hi]
-  std::vector<std::string> choices;                // YAML scalars (numbers), one drawn uniformly
-  bool drawn() const { return range.has_value() || !choices.empty(); }
-};
+using PerturbParam = DrawnParam;  // a number, a range [lo, hi] drawn uniformly, or {choices: [...]}
 
 struct PerturbSpec {
   bool wind = false;         // a `wind:` block was given
@@ -61,10 +55,6 @@ struct PerturbSpec {
 // Reads the `perturb:` block (absent or null: nothing enabled). Every number, range
 // end and choice is checked against its bound. Throws InputError naming the key.
 PerturbSpec LoadPerturb(const YAML::Node& node, const std::string& file, const std::set<std::string>* overridden);
-
-// Draws every range and choice (in key order) and appends "perturb.KEY=VALUE" to
-// draws, as a batch passes them to its runs (--draw).
-void DrawPerturb(const PerturbSpec& spec, std::mt19937_64* rng, std::vector<std::string>* draws);
 
 // The values of one run, every parameter fixed.
 struct WindValues {

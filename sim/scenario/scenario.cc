@@ -67,7 +67,6 @@ constexpr Bound kMotorTau{1e-4, 10, "[s] first-order rotor lag from 0.1 ms to 10
 constexpr Bound kThrustN{1e-3, 1e5, "[N] per rotor"};
 constexpr Bound kYawCoeff{-10, 10, "[N m/N] reaction torque per newton of thrust"};
 
-
 // saa.stereo: the loop's matcher (also what the built-in algorithms match with).
 void LoadStereo(YamlMap st, SaaConfig* c) {
   stereo::MatcherParams& p = c->common.stereo;
@@ -256,11 +255,6 @@ std::vector<Event> LoadEvents(const YAML::Node& node, const std::string& file,
   return out;
 }
 
-}  // namespace
-
-namespace {
-
-
 // The default rig: the M100's three pairs, each 0.13 m out along its own axis.
 StereoPairConfig DefaultPair(const std::string& name, double yaw_deg) {
   StereoPairConfig p;
@@ -364,6 +358,138 @@ VehicleConfig LoadVehicleConfig(const std::string& path) {
   return v;
 }
 
+namespace {
+
+void LoadStart(YamlMap start, StartState* s) {
+  s->p_W = start.GetVec3InRange("position", s->p_W, kCoordinate);
+  s->yaw = start.GetInRange("yaw_deg", 0, kAngleDeg) * kDeg;
+  s->roll = start.GetInRange("roll_deg", 0, kAngleDeg) * kDeg;
+  s->pitch = start.GetInRange("pitch_deg", 0, kAngleDeg) * kDeg;
+  s->v_W = start.GetVec3InRange("velocity", s->v_W, kVelocity);
+  start.Finish();
+}
+
+void LoadMission(YamlMap mission, const StartState& start, Mission* out) {
+  for (const auto& row : mission.GetRows("waypoints")) {
+    if (row.size() != 3 && row.size() != 4) {
+      mission.Fail("waypoints", "each waypoint is [x, y, z] or [x, y, z, yaw_deg]");
+    }
+    for (size_t i = 0; i < row.size(); ++i) mission.CheckRange("waypoints", row[i], i < 3 ? kCoordinate : kAngleDeg);
+    guidance::Waypoint w;
+    w.p_W = Eigen::Vector3d(row[0], row[1], row[2]);
+    w.yaw = row.size() == 4 ? row[3] * kDeg : std::nan("");
+    out->waypoints.push_back(w);
+  }
+  if (out->waypoints.empty()) out->waypoints.push_back({start.p_W, start.yaw});  // no mission: hold the start pose
+  // A waypoint without a yaw keeps the heading it inherits.
+  double yaw = start.yaw;
+  for (auto& w : out->waypoints) {
+    if (std::isnan(w.yaw)) w.yaw = yaw;
+    yaw = w.yaw;
+  }
+  guidance::ReferenceLimits& l = out->limits;
+  l.cruise_speed_mps = mission.GetInRange("cruise_speed_mps", l.cruise_speed_mps, kSpeed);
+  l.max_accel_mps2 = mission.GetInRange("max_accel_mps2", l.max_accel_mps2, kAccel);
+  l.max_yaw_rate = mission.GetInRange("max_yaw_rate_dps", l.max_yaw_rate / kDeg, kYawRateDps) * kDeg;
+  out->goal_tolerance_m = mission.GetInRange("goal_tolerance_m", out->goal_tolerance_m, kTolerance);
+  mission.Finish();
+}
+
+void LoadRates(YamlMap rates, Rates* r) {
+  r->physics_hz = rates.GetInRange("physics_hz", r->physics_hz, kPhysicsHz);
+  r->control_hz = rates.GetInRange("control_hz", r->control_hz, kRateHz);
+  r->log_hz = rates.GetInRange("log_hz", r->log_hz, kRateHz);
+  rates.Finish();
+}
+
+void LoadController(YamlMap ctl, control::LeeGains* g) {
+  auto gain = [&ctl](const std::string& key, Eigen::Vector3d* v) {
+    if (ctl.Has(key)) *v = ctl.GetVec3InRange(key, *v, kGain);
+  };
+  gain("kx", &g->kx);
+  gain("kv", &g->kv);
+  gain("kR", &g->kR);
+  gain("kW", &g->kW);
+  g->max_tilt_deg = ctl.GetInRange("max_tilt_deg", g->max_tilt_deg, kTiltDeg);
+  ctl.Finish();
+}
+
+// Returns whether reach_goal was given (exploration has no goal of its own otherwise).
+bool LoadPass(YamlMap pass, PassCriteria* p) {
+  p->no_collision = pass.GetBool("no_collision", p->no_collision);
+  const bool reach_goal_given = pass.Has("reach_goal");
+  p->reach_goal = pass.GetBool("reach_goal", p->reach_goal);
+  p->allow_ground_contact = pass.GetBool("allow_ground_contact", p->allow_ground_contact);
+  if (pass.Has("max_pos_rmse_m")) p->max_pos_rmse_m = pass.GetInRange("max_pos_rmse_m", 1, kRmseM);
+  if (pass.Has("max_tilt_deg")) p->max_tilt_deg = pass.GetInRange("max_tilt_deg", 1, kPassTiltDeg);
+  if (pass.Has("min_explored_fraction")) {
+    p->min_explored_fraction = pass.GetNonNegative("min_explored_fraction", 0);
+    if (*p->min_explored_fraction > 1) pass.Fail("min_explored_fraction", "expected a fraction in [0, 1]");
+  }
+  pass.Finish();
+  return reach_goal_given;
+}
+
+// vary: a list of {key, range: [lo, hi]} or {key, choices: [...]}; a key that an
+// assignment (--set, --draw) gives is fixed, not drawn.
+std::vector<VarySpec> LoadVary(YamlMap& top, const std::string& path, const std::set<std::string>& overridden) {
+  std::vector<VarySpec> out;
+  const YAML::Node v = top.Raw("vary");
+  if (!v || v.IsNull()) return out;
+  if (!v.IsSequence()) top.Fail("vary", "expected a list of {key, range: [lo, hi]} or {key, choices: [...]}");
+  for (size_t i = 0; i < v.size(); ++i) {
+    YamlMap m(v[i], path, "vary." + std::to_string(i), &overridden);
+    VarySpec spec;
+    spec.key = m.RequireString("key");
+    spec.param.where = m.Where("");
+    if (m.Has("range") == m.Has("choices")) m.Fail("", "give exactly one of 'range: [lo, hi]' or 'choices: [...]'");
+    if (m.Has("range")) {
+      const YAML::Node r = v[i]["range"];
+      if (!r.IsSequence() || r.size() != 2) m.Fail("range", "expected [lo, hi]");
+      double lo = 0, hi = 0;
+      if (!YAML::convert<double>::decode(r[0], lo) || !YAML::convert<double>::decode(r[1], hi) ||
+          !std::isfinite(lo) || !std::isfinite(hi) || hi < lo) {
+        m.Fail("range", "expected two finite numbers lo <= hi");
+      }
+      (void)m.Raw("range");
+      spec.param.range = std::make_pair(lo, hi);
+    } else {
+      const YAML::Node c = m.Raw("choices");
+      if (!c.IsSequence() || c.size() == 0) m.Fail("choices", "expected a non-empty list of values");
+      for (const auto& e : c) {
+        YAML::Emitter emitted;
+        emitted << YAML::Flow << e;
+        spec.param.choices.push_back(emitted.c_str());
+      }
+    }
+    m.Finish();
+    if (!overridden.count(spec.key)) out.push_back(spec);
+  }
+  return out;
+}
+
+void LoadMetrics(YamlMap metrics, MetricsConfig* c) {
+  c->near_miss_m = metrics.GetInRange("near_miss_m", c->near_miss_m, kTolerance);
+  c->score_perception = metrics.GetBool("score_perception", c->score_perception);
+  c->score_every_frames = metrics.GetWholeNumber("score_every_frames", c->score_every_frames, 1, 1000000);
+  metrics.Finish();
+}
+
+// saa: and explore:, and the rates in use (each must land on the control step).
+void LoadSaaAndExplore(YamlMap& top, Scenario* s) {
+  LoadSaa(top.Sub("saa"), s->gains.max_tilt_deg, &s->saa);
+  // Off or on, a rate above the physics rate would be a tick of zero steps.
+  if (s->saa.common.perception_hz > s->rates.physics_hz) top.Sub("saa").Fail("perception_hz", "must divide rates.physics_hz");
+  LoadExplore(top.Sub("explore"), &s->explore);
+  if (s->explore.depth_hz > s->rates.physics_hz) top.Sub("explore").Fail("depth_hz", "must divide rates.physics_hz");
+  if (const std::optional<RateProblem> bad = CheckRates(RatesOf(*s))) {
+    const size_t dot = bad->key.find('.');
+    top.Sub(bad->key.substr(0, dot)).Fail(bad->key.substr(dot + 1), bad->what);
+  }
+}
+
+}  // namespace
+
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   YAML::Node root = LoadYamlFile(path);
   std::set<std::string> overridden;
@@ -375,137 +501,23 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   YamlMap top(root, path, "", &overridden);
   s.name = top.RequireString("name");
   s.world_path = top.GetExistingPath("world");
-  {
-    const std::string vpath = top.GetExistingPath("vehicle");
-    s.vehicle = LoadVehicleConfig(vpath);
-  }
+  s.vehicle = LoadVehicleConfig(top.GetExistingPath("vehicle"));
   s.duration_s = top.GetInRange("duration_s", s.duration_s, kDuration);
   s.seed = top.GetUInt("seed", s.seed);
   s.world_radius_m = top.GetInRange("world_radius_m", s.world_radius_m, kWorldRadius);
-
-  YamlMap start = top.Sub("start");
-  s.start.p_W = start.GetVec3InRange("position", s.start.p_W, kCoordinate);
-  s.start.yaw = start.GetInRange("yaw_deg", 0, kAngleDeg) * kDeg;
-  s.start.roll = start.GetInRange("roll_deg", 0, kAngleDeg) * kDeg;
-  s.start.pitch = start.GetInRange("pitch_deg", 0, kAngleDeg) * kDeg;
-  s.start.v_W = start.GetVec3InRange("velocity", s.start.v_W, kVelocity);
-  start.Finish();
-
-  YamlMap mission = top.Sub("mission");
-  for (const auto& row : mission.GetRows("waypoints")) {
-    if (row.size() != 3 && row.size() != 4) {
-      mission.Fail("waypoints", "each waypoint is [x, y, z] or [x, y, z, yaw_deg]");
-    }
-    for (size_t i = 0; i < row.size(); ++i) mission.CheckRange("waypoints", row[i], i < 3 ? kCoordinate : kAngleDeg);
-    guidance::Waypoint w;
-    w.p_W = Eigen::Vector3d(row[0], row[1], row[2]);
-    w.yaw = row.size() == 4 ? row[3] * kDeg : std::nan("");
-    s.mission.waypoints.push_back(w);
-  }
-  if (s.mission.waypoints.empty()) {
-    // No mission: hold the start pose.
-    s.mission.waypoints.push_back({s.start.p_W, s.start.yaw});
-  }
-  // A waypoint without a yaw keeps the heading it inherits.
-  double yaw = s.start.yaw;
-  for (auto& w : s.mission.waypoints) {
-    if (std::isnan(w.yaw)) w.yaw = yaw;
-    yaw = w.yaw;
-  }
-  s.mission.limits.cruise_speed_mps =
-      mission.GetInRange("cruise_speed_mps", s.mission.limits.cruise_speed_mps, kSpeed);
-  s.mission.limits.max_accel_mps2 =
-      mission.GetInRange("max_accel_mps2", s.mission.limits.max_accel_mps2, kAccel);
-  s.mission.limits.max_yaw_rate =
-      mission.GetInRange("max_yaw_rate_dps", s.mission.limits.max_yaw_rate / kDeg, kYawRateDps) * kDeg;
-  s.mission.goal_tolerance_m = mission.GetInRange("goal_tolerance_m", s.mission.goal_tolerance_m, kTolerance);
-  mission.Finish();
-
-  YamlMap rates = top.Sub("rates");
-  s.rates.physics_hz = rates.GetInRange("physics_hz", s.rates.physics_hz, kPhysicsHz);
-  s.rates.control_hz = rates.GetInRange("control_hz", s.rates.control_hz, kRateHz);
-  s.rates.log_hz = rates.GetInRange("log_hz", s.rates.log_hz, kRateHz);
-  rates.Finish();
-
-  YamlMap ctl = top.Sub("controller");
-  auto gain = [&ctl](const std::string& key, Eigen::Vector3d* g) {
-    if (!ctl.Has(key)) return;
-    *g = ctl.GetVec3InRange(key, *g, kGain);
-  };
-  gain("kx", &s.gains.kx);
-  gain("kv", &s.gains.kv);
-  gain("kR", &s.gains.kR);
-  gain("kW", &s.gains.kW);
-  s.gains.max_tilt_deg = ctl.GetInRange("max_tilt_deg", s.gains.max_tilt_deg, kTiltDeg);
-  ctl.Finish();
-
-  YamlMap pass = top.Sub("pass");
-  s.pass.no_collision = pass.GetBool("no_collision", s.pass.no_collision);
-  const bool reach_goal_given = pass.Has("reach_goal");
-  s.pass.reach_goal = pass.GetBool("reach_goal", s.pass.reach_goal);
-  s.pass.allow_ground_contact = pass.GetBool("allow_ground_contact", s.pass.allow_ground_contact);
-  if (pass.Has("max_pos_rmse_m")) s.pass.max_pos_rmse_m = pass.GetInRange("max_pos_rmse_m", 1, kRmseM);
-  if (pass.Has("max_tilt_deg")) s.pass.max_tilt_deg = pass.GetInRange("max_tilt_deg", 1, kPassTiltDeg);
-  if (pass.Has("min_explored_fraction")) {
-    s.pass.min_explored_fraction = pass.GetNonNegative("min_explored_fraction", 0);
-    if (*s.pass.min_explored_fraction > 1) pass.Fail("min_explored_fraction", "expected a fraction in [0, 1]");
-  }
-  pass.Finish();
-
-  LoadSaa(top.Sub("saa"), s.gains.max_tilt_deg, &s.saa);
-  // Off or on, a rate above the physics rate would be a tick of zero steps.
-  if (s.saa.common.perception_hz > s.rates.physics_hz) top.Sub("saa").Fail("perception_hz", "must divide rates.physics_hz");
-  LoadExplore(top.Sub("explore"), &s.explore);
-  if (s.explore.depth_hz > s.rates.physics_hz) top.Sub("explore").Fail("depth_hz", "must divide rates.physics_hz");
-  if (const std::optional<RateProblem> bad = CheckRates(RatesOf(s))) {
-    const size_t dot = bad->key.find('.');
-    top.Sub(bad->key.substr(0, dot)).Fail(bad->key.substr(dot + 1), bad->what);
-  }
+  LoadStart(top.Sub("start"), &s.start);
+  LoadMission(top.Sub("mission"), s.start, &s.mission);
+  LoadRates(top.Sub("rates"), &s.rates);
+  LoadController(top.Sub("controller"), &s.gains);
+  const bool reach_goal_given = LoadPass(top.Sub("pass"), &s.pass);
+  LoadSaaAndExplore(top, &s);
   if (s.explore.enabled && !reach_goal_given) s.pass.reach_goal = false;  // exploration has no goal of its own
   LoadNoise(top.Sub("noise"), &s.noise);
   s.events = LoadEvents(top.Raw("events"), path, &overridden);
-  {
-    const YAML::Node v = top.Raw("vary");
-    if (v && !v.IsNull()) {
-      if (!v.IsSequence()) top.Fail("vary", "expected a list of {key, range: [lo, hi]} or {key, choices: [...]}");
-      for (size_t i = 0; i < v.size(); ++i) {
-        YamlMap m(v[i], path, "vary." + std::to_string(i), &overridden);
-        VarySpec spec;
-        spec.key = m.RequireString("key");
-        if (m.Has("range") == m.Has("choices")) m.Fail("", "give exactly one of 'range: [lo, hi]' or 'choices: [...]'");
-        if (m.Has("range")) {
-          const YAML::Node r = v[i]["range"];
-          if (!r.IsSequence() || r.size() != 2) m.Fail("range", "expected [lo, hi]");
-          double lo = 0, hi = 0;
-          if (!YAML::convert<double>::decode(r[0], lo) || !YAML::convert<double>::decode(r[1], hi) ||
-              !std::isfinite(lo) || !std::isfinite(hi) || hi < lo) {
-            m.Fail("range", "expected two finite numbers lo <= hi");
-          }
-          (void)m.Raw("range");
-          spec.range = std::make_pair(lo, hi);
-        } else {
-          const YAML::Node c = m.Raw("choices");
-          if (!c.IsSequence() || c.size() == 0) m.Fail("choices", "expected a non-empty list of values");
-          for (const auto& e : c) {
-            YAML::Emitter out;
-            out << YAML::Flow << e;
-            spec.choices.push_back(out.c_str());
-          }
-        }
-        m.Finish();
-        s.vary.push_back(spec);
-      }
-    }
-  }
+  s.vary = LoadVary(top, path, overridden);
   s.encounter = LoadEncounter(top.Raw("encounter"), path, &overridden);
   s.perturb = LoadPerturb(top.Raw("perturb"), path, &overridden);
-  YamlMap metrics = top.Sub("metrics");
-  s.metrics.near_miss_m = metrics.GetInRange("near_miss_m", s.metrics.near_miss_m, kTolerance);
-  s.metrics.score_perception = metrics.GetBool("score_perception", s.metrics.score_perception);
-  s.metrics.score_every_frames =
-      metrics.GetWholeNumber("score_every_frames", s.metrics.score_every_frames, 1, 1000000);
-  metrics.Finish();
-
+  LoadMetrics(top.Sub("metrics"), &s.metrics);
   top.Finish();
   return s;
 }

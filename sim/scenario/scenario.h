@@ -126,12 +126,12 @@ struct MetricsConfig {
                                    // dozens of frames); 1 scores every frame
 };
 
-// One Monte Carlo dimension of a batch: each repeat draws key from a uniform range
-// or from a list of choices (a single `saa_sim run` flies the file as written).
+// One Monte Carlo dimension: each run draws key (a scenario key path, as for --set)
+// from a uniform range or from a list of choices (sim/scenario/draws.h). A key a --set
+// or --draw assignment gives is not drawn.
 struct VarySpec {
-  std::string key;                   // a scenario key path, as for --set
-  std::optional<std::pair<double, double>> range;  // [lo, hi]
-  std::vector<std::string> choices;  // YAML values, one drawn uniformly
+  std::string key;
+  DrawnParam param;  // its range or choices
 };
 
 struct Scenario {
@@ -155,8 +155,8 @@ struct Scenario {
   EncounterSpec encounter;  // encounter: a generated throw or placement, drawn per repeat (sim/world/encounter.h)
   PerturbSpec perturb;      // perturb: wind and state error, drawn per run; off unless given (sim/world/perturbation.h)
   double world_radius_m = 200;  // leaving this sphere around the origin is a divergence [m]
-  std::vector<std::string> overrides;  // the --set assignments applied
-  std::vector<std::string> warnings;   // what the run should know but may go on with (stderr, metrics.json)
+  std::vector<std::string> overrides;  // the --set (and --draw) assignments applied
+  std::vector<std::string> drawn;      // what Resolve drew for a single run (sim/scenario/draws.h)
 };
 
 // Loads and validates a scenario; overrides are "key.path=value" (--set).

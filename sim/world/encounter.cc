@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <stdexcept>
 
 #include "core/guidance/mission.h"
 #include "sim/base/errors.h"
@@ -272,30 +273,10 @@ void ScaleSubtree(mjModel* m, int body, double scale) {
   }
 }
 
-// The values of sc's encounter drawn with the run's seed.
-Values DrawnValues(const Scenario& sc) {
-  const EncounterSpec& spec = sc.encounter;
-  std::vector<std::string> draws;
-  std::mt19937_64 rng(sc.seed * 0x9E3779B97F4A7C15ULL + 0x5AA);  // as a batch's generator for this seed
-  DrawEncounter(spec, &rng, &draws);
-  Values v = FixedValues(spec);
-  for (const auto& d : draws) {  // "encounter.KEY=VALUE"
-    const std::string kv = d.substr(std::string("encounter.").size());
-    const std::string k = kv.substr(0, kv.find('=')), val = kv.substr(kv.find('=') + 1);
-    double x = 0;
-    if (k == "object") {
-      v.object = val;
-    } else if (ParseNumber(val, &x)) {
-      v.num[k] = x;
-    }
-  }
-  return v;
-}
-
-// The throw for v: its launch event added to sc's, and the launch and the closest
-// approach recorded in rec.
-void ApplyThrow(const mjModel* m, const Values& v, Scenario* sc, nlohmann::json& rec) {
-  const ThrowSolution s = SolveThrow(*sc, m, v);
+// The throw for v: its launch event, and the launch and the closest approach recorded
+// in rec.
+Event ApplyThrow(const mjModel* m, const Values& v, const Scenario& sc, nlohmann::json& rec) {
+  const ThrowSolution s = SolveThrow(sc, m, v);
   Event e;
   e.kind = Event::Kind::kLaunch;
   e.t = s.t_launch;
@@ -303,18 +284,18 @@ void ApplyThrow(const mjModel* m, const Values& v, Scenario* sc, nlohmann::json&
   e.p_W = s.p_launch_W;
   e.v_W = s.v_obj_W;
   e.lift_s = s.lift_s;
-  sc->events.push_back(e);
   rec["launch"] = {{"t_s", s.t_launch},
                    {"position", Vec(s.p_launch_W)},
                    {"velocity", Vec(s.v_obj_W)},
                    {"lift_s", s.lift_s},
-                   {"event", sc->events.size() - 1}};
+                   {"event", sc.events.size()}};  // after the scenario's own
   rec["cpa"] = {{"t_s", s.t_cpa},
                 {"drone_position", Vec(s.p_drone_cpa_W)},
                 {"drone_velocity", Vec(s.v_drone_cpa_W)},
                 {"drone_yaw_deg", s.yaw_cpa / kDeg},
                 {"object_position", Vec(s.p_obj_cpa_W)},
                 {"relative_velocity", Vec(s.v_rel_W)}};
+  return e;
 }
 
 // Moves and turns the placed body in the model (its free joint's qpos0, else its
@@ -356,28 +337,32 @@ void CheckEncounter(const Scenario& sc) {
   }
 }
 
-void ApplyEncounter(mjModel* m, Scenario* sc) {
-  EncounterSpec& spec = sc->encounter;
-  if (!spec.enabled()) return;
-  if (sc->explore.enabled) FailAt(spec.where, "an encounter needs the mission's waypoints; exploration plans its own");
-  const Values v = DrawnValues(*sc);
+AppliedEncounter ApplyEncounter(mjModel* m, const Scenario& sc) {
+  const EncounterSpec& spec = sc.encounter;
+  AppliedEncounter out;
+  if (!spec.enabled()) return out;
+  if (sc.explore.enabled) FailAt(spec.where, "an encounter needs the mission's waypoints; exploration plans its own");
+  for (const auto& [k, p] : spec.params) {
+    if (p.drawn()) throw std::logic_error("ApplyEncounter: encounter." + k + " is still drawn: Resolve the scenario first");
+  }
+  const Values v = FixedValues(spec);
   nlohmann::json drawn = nlohmann::json::object();
   drawn["object"] = v.object;
   for (const auto& [k, x] : v.num) drawn[k] = x;
-  nlohmann::json rec = {{"kind", spec.kind == EncounterSpec::Kind::kThrow ? "throw" : "place"}, {"drawn", drawn}};
+  out.record = {{"kind", spec.kind == EncounterSpec::Kind::kThrow ? "throw" : "place"}, {"drawn", drawn}};
   if (spec.kind == EncounterSpec::Kind::kThrow) {
-    ApplyThrow(m, v, sc, rec);
+    out.launch = ApplyThrow(m, v, sc, out.record);
   } else {
-    const PlaceSolution s = SolvePlace(*sc, m, v);
+    const PlaceSolution s = SolvePlace(sc, m, v);
     Place(m, s);
-    rec["placement"] = {{"position", Vec(s.p_W)},
-                        {"yaw_deg", s.yaw / kDeg},
-                        {"scale", s.scale},
-                        {"path_point", Vec(s.p_path_W)},
-                        {"path_heading_deg", s.path_heading / kDeg},
-                        {"path_length_m", s.path_length_m}};
+    out.record["placement"] = {{"position", Vec(s.p_W)},
+                               {"yaw_deg", s.yaw / kDeg},
+                               {"scale", s.scale},
+                               {"path_point", Vec(s.p_path_W)},
+                               {"path_heading_deg", s.path_heading / kDeg},
+                               {"path_length_m", s.path_length_m}};
   }
-  spec.record = rec;
+  return out;
 }
 
 }  // namespace saa::sim

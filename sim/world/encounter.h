@@ -4,7 +4,12 @@
 
 #include <mujoco/mujoco.h>
 
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
 #include "sim/scenario/encounter_spec.h"
+#include "sim/scenario/event.h"
 
 namespace saa::sim {
 
@@ -17,10 +22,13 @@ struct Scenario;
 // placement beyond the path.
 void CheckEncounter(const Scenario& sc);
 
-// Before a run: draws what is still undrawn (a single `saa_sim run` of a file with
-// ranges) from the scenario's seed as a batch's first repeat would, solves, and
-// makes the result an ordinary launch event (throw, appended to sc->events) or an
-// edit of m (place); fills sc->encounter.record. No-op without an encounter.
-void ApplyEncounter(mjModel* m, Scenario* sc);
+// A resolved encounter (nothing left drawn: sim/scenario/draws.h Resolve) solved for a
+// run: a throw becomes a launch event to add after the scenario's own, a placement an
+// edit of m; record: metrics.json's `encounter`. Nothing without an encounter.
+struct AppliedEncounter {
+  std::optional<Event> launch;
+  nlohmann::json record;  // null without an encounter
+};
+AppliedEncounter ApplyEncounter(mjModel* m, const Scenario& sc);
 
 }  // namespace saa::sim

@@ -14,7 +14,6 @@
 
 namespace saa::sim {
 
-
 // An event bound to a compiled model.
 struct BoundEvent {
   Event event;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
-#include "sim/scenario/encounter_spec.h"
 #include "sim/scenario/scenario.h"
 
 namespace saa::sim {
@@ -37,16 +37,8 @@ Perturbation::Perturbation(mjModel* m, int vehicle_body_id, const Scenario& sc)
   if (!spec_enabled_) return;
   const PerturbSpec& spec = sc.perturb;
   for (const auto& [k, p] : spec.params) {
-    if (p.value) values_[k] = *p.value;
-  }
-  std::vector<std::string> draws;
-  std::mt19937_64 rng(sc.seed * 0x9E3779B97F4A7C15ULL + 0x5AA);  // as a batch's generator for this seed
-  std::vector<std::string> encounter_draws;
-  DrawEncounter(sc.encounter, &rng, &encounter_draws);  // a batch draws the encounter first
-  DrawPerturb(spec, &rng, &draws);
-  for (const auto& d : draws) {  // "perturb.KEY=VALUE"
-    const std::string kv = d.substr(std::string("perturb.").size());
-    values_[kv.substr(0, kv.find('='))] = std::stod(kv.substr(kv.find('=') + 1));
+    if (!p.value) throw std::logic_error("Perturbation: perturb." + k + " is still drawn: Resolve the scenario first");
+    values_[k] = *p.value;
   }
   auto v = [this](const std::string& k) { return values_.at(k); };
   if (spec.wind) {

@@ -35,9 +35,8 @@ class GaussMarkov3 {
 // The perturbations of one run. Inert (and touching nothing) when the scenario has no `perturb:`.
 class Perturbation {
  public:
-  // Fixes the values (what the spec still leaves drawn is drawn from the scenario's
-  // seed, after the encounter's draws, as a batch's generator does for a scenario
-  // without `vary:`), sets m's density and wind and shields the world bodies.
+  // Takes the resolved values (nothing left drawn: sim/scenario/draws.h Resolve), sets
+  // m's density and wind and shields the world bodies.
   Perturbation(mjModel* m, int vehicle_body_id, const Scenario& sc);
 
   bool enabled() const { return spec_enabled_; }

@@ -63,11 +63,11 @@ TEST_F(OwnAlgorithm, NearBrakeStopsShortOfTheTree) {
 TEST_F(OwnAlgorithm, ItsBlockIsReadAndTheOthersIgnored) {
   std::string near_csv, far_csv;
   // saa.predict is the predictive algorithm's: with near_brake chosen it is not read.
-  const RunResult near = Fly({"saa.near_brake.distance_m=1.2", "saa.predict.horizon_s=0"}, &near_csv);
+  const RunResult near = Fly({"saa.near_brake.distance_m=1.6", "saa.predict.horizon_s=0"}, &near_csv);
   const RunResult far = Fly({"saa.near_brake.distance_m=3.0"}, &far_csv);
   EXPECT_FALSE(near.metrics["collided"].get<bool>());
-  EXPECT_GT(near.metrics["min_clearance_m"].get<double>(), 0.3);
-  // Braking at 3 m holds the drone further from the tree than braking at 1.2 m.
+  EXPECT_GT(near.metrics["min_clearance_m"].get<double>(), 0.2);
+  // Braking at 3 m holds the drone further from the tree than braking at 1.6 m.
   EXPECT_GT(far.metrics["min_clearance_m"].get<double>(), near.metrics["min_clearance_m"].get<double>() + 1.0);
 }
 

@@ -3,6 +3,7 @@
 // controller's gain says, world bodies shielded; the state error is reproducible,
 // moves the flight (a bias shifts the true hover point by minus the bias) while the
 // recorder keeps the truth; draws are per run; bad values are bad input (exit 2).
+#include "sim/scenario/draws.h"
 #include "sim/world/perturbation.h"
 
 #include <gtest/gtest.h>
@@ -192,10 +193,7 @@ TEST(Perturb, StateErrorIsReproducibleMovesTheFlightAndLeavesTheRecorderTheTruth
 
 TEST(Perturb, RangesAndChoicesAreDrawnPerRunAndRecorded) {
   const Scenario sc = LoadScenario(kPerturbed);
-  std::vector<std::string> d1, d2;
-  std::mt19937_64 r1(1), r2(2);
-  saa::sim::DrawPerturb(sc.perturb, &r1, &d1);
-  saa::sim::DrawPerturb(sc.perturb, &r2, &d2);
+  const std::vector<std::string> d1 = Draws(sc, 1), d2 = Draws(sc, 2);
   ASSERT_EQ(d1.size(), 3u);  // pos_bias_x_m, speed_mps, toward_deg (key order)
   EXPECT_EQ(d1[0].rfind("perturb.state_noise.pos_bias_x_m=", 0), 0u);
   EXPECT_EQ(d1[1].rfind("perturb.wind.speed_mps=", 0), 0u);
@@ -208,10 +206,12 @@ TEST(Perturb, RangesAndChoicesAreDrawnPerRunAndRecorded) {
   EXPECT_EQ(r.metrics.at("perturb").at("wind").at("speed_mps").get<double>(), speed);
   EXPECT_GE(speed, 3.0);
   EXPECT_LE(speed, 5.0);
-  // A single run of the file with its ranges draws from its seed, the same each time.
+  // A single run of the file with its ranges draws from its seed, the same each time,
+  // and records what it drew.
   const RunResult s1 = Simulation(sc).Run(1.0), s2 = Simulation(sc).Run(1.0);
   EXPECT_EQ(s1.metrics.at("perturb").dump(), s2.metrics.at("perturb").dump());
   EXPECT_EQ(MaxDistance(s1, s2), 0.0);
+  EXPECT_EQ(s1.metrics.at("drawn"), nlohmann::json(Draws(sc, sc.seed)));
 }
 
 class PerturbBadInput : public saa::testing::TempDirTest {};
