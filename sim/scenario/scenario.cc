@@ -34,8 +34,6 @@ constexpr Bound kPhysicsHz{100, 1e5, "[Hz] steps of at most 10 ms resolve contac
 constexpr Bound kRateHz{1e-2, 1e5, "[Hz] at least one tick per 100 s, at most the physics rate"};
 constexpr Bound kLatency{0, 10, "[s] a decision older than 10 s is no decision; each pending one is kept"};
 constexpr Bound kBandwidth{0.01, 1000, "[rad/s] of the evasive reference"};
-constexpr Bound kDescentAccel{0.1, 9, "[m/s^2] downward acceleration; past 9 m/s^2 under 0.08 g of thrust is left to steer with"};
-constexpr Bound kAltitude{0, 1e4, "[m] up to 10 km"};
 constexpr Bound kGrey{0, 255, "[grey levels] of an 8-bit image"};
 constexpr Bound kRatio{0, 10, "a ratio of matching costs"};
 constexpr Bound kUnitRatio{0, 1, "least over mean matching cost; 1 passes every cost curve"};
@@ -44,8 +42,6 @@ constexpr Bound kExtentM{1e-2, 1e3, "[m] up to 1 km"};
 constexpr Bound kRangeM{1e-2, 1e4, "[m] stereo depth beyond 10 km is meaningless"};
 constexpr Bound kMarginM{0, 100, "[m]"};
 constexpr Bound kCount{0, 1e6, "points per cell"};
-constexpr Bound kBubbleM{1e-2, 100, "[m] a safety bubble from 1 cm to 100 m"};
-constexpr Bound kSpacingM{1e-3, 10, "[m] lattice spacing from 1 mm to 10 m"};
 constexpr Bound kMapResolutionM{0.05, 100, "[m] finer than 5 cm, each depth ray updates hundreds of voxels and "
                                            "OctoMap's 16-bit keys span under 3 km"};
 constexpr Bound kLeafM{1e-3, 100, "[m] voxel leaf from 1 mm to 100 m"};
