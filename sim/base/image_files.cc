@@ -180,12 +180,12 @@ void ColourBar(cv::Mat3b& strip, int x0, int width, int map, double top, const s
 }  // namespace
 
 cv::Mat3b StereoPanel(const cv::Mat1b& left, const cv::Mat1f& ours, const cv::Mat1f& gt, double max_disp) {
-  // One colour scale for ours and the ground truth: the nearest 1 % of the truth
-  // sets it, so far scenes do not all come out one colour.
+  // One colour scale for ours and the ground truth: the nearest 1 % of the truth (of
+  // ours on a frame without truth) sets it, so far scenes do not all come out one colour.
   double scale = max_disp;
-  if (!gt.empty()) {
+  if (const cv::Mat1f& ref = gt.empty() ? ours : gt; !ref.empty()) {
     std::vector<float> v;
-    for (const float d : gt) {
+    for (const float d : ref) {
       if (stereo::IsValidDisparity(d)) v.push_back(d);
     }
     if (!v.empty()) {
@@ -197,10 +197,15 @@ cv::Mat3b StereoPanel(const cv::Mat1b& left, const cv::Mat1f& ours, const cv::Ma
   cv::Mat3b l;
   cv::cvtColor(left, l, cv::COLOR_GRAY2BGR);
   tiles.push_back(l);
-  const cv::Mat3b blank(left.size(), cv::Vec3b(0, 0, 0));
-  tiles.push_back(ours.empty() ? blank : ColorizeDisparity(ours, scale));
-  tiles.push_back(gt.empty() ? blank : ColorizeDisparity(gt, scale));
-  tiles.push_back(ours.empty() || gt.empty() ? blank : ErrorMap(ours, gt));
+  // A tile without its data says why instead of staying black.
+  auto blank = [&left](const char* why) {
+    cv::Mat3b b(left.size(), cv::Vec3b(60, 60, 60));
+    Text(b, why, {10, b.rows / 2}, 0.45);
+    return b;
+  };
+  tiles.push_back(ours.empty() ? blank("no disparity") : ColorizeDisparity(ours, scale));
+  tiles.push_back(gt.empty() ? blank("frame not scored: no truth") : ColorizeDisparity(gt, scale));
+  tiles.push_back(ours.empty() || gt.empty() ? blank("frame not scored: no truth") : ErrorMap(ours, gt));
   cv::Mat3b images;
   cv::hconcat(tiles, images);
 

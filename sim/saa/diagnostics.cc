@@ -24,6 +24,13 @@ void AddGeom(mjvScene* scn, int type, const Eigen::Vector3d& size, const Eigen::
   ++scn->ngeom;
 }
 
+// A view at twice its rendered size: two of them fill the width of four stereo tiles.
+cv::Mat3b Doubled(const cv::Mat3b& view) {
+  cv::Mat3b big;
+  cv::resize(view, big, cv::Size(2 * view.cols, 2 * view.rows), 0, 0, cv::INTER_LINEAR);
+  return big;
+}
+
 std::string Fixed(double v, int digits) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -96,7 +103,7 @@ void Diagnostics::Write(mjData* d, Renderer& renderer, const std::vector<RigBind
   mjvOption grid_opt;
   mjv_defaultOption(&grid_opt);
   for (int g = 0; g < mjNGROUP; ++g) grid_opt.geomgroup[g] = 0;
-  cv::Mat3b grid_view = RgbToBgr(renderer.RenderFree(cam, grid_opt, false).rgb);
+  cv::Mat3b grid_view = Doubled(RgbToBgr(renderer.RenderFree(cam, grid_opt, false).rgb));
   std::string text = "t=" + Fixed(f.t, 2) + " s  " + (dec.action == Action::kContinue ? "continue"
                                                        : dec.action == Action::kAvoid  ? "AVOID"
                                                                                         : "BRAKE");
@@ -111,14 +118,14 @@ void Diagnostics::Write(mjData* d, Renderer& renderer, const std::vector<RigBind
   mjv_defaultOption(&world_opt);
   for (int g = 0; g < 4; ++g) world_opt.geomgroup[g] = 1;
   renderer.UpdateScene(d);
-  cv::Mat3b world_view = RgbToBgr(renderer.RenderFree(cam, world_opt, false).rgb);
+  cv::Mat3b world_view = Doubled(RgbToBgr(renderer.RenderFree(cam, world_opt, false).rgb));
   Label(world_view, "chase view");
 
   std::vector<cv::Mat> rows;
   cv::Mat3b top;
-  cv::hconcat(std::vector<cv::Mat>{grid_view, world_view}, top);
+  // The two views side by side fill the width of the stereo panels below (four tiles).
   const int width = 4 * renderer.width();
-  cv::copyMakeBorder(top, top, 0, 0, 0, width - top.cols, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  cv::hconcat(std::vector<cv::Mat>{grid_view, world_view}, top);
   rows.push_back(top);
   for (size_t i = 0; i < rigs.size() && i < f.lefts.size(); ++i) {
     cv::Mat3b panel = StereoPanel(f.lefts[i], f.disparities[i],
